@@ -1,0 +1,49 @@
+"""Checks on user input, with messages that say what was expected."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+
+def joint_array(q, variables: Sequence) -> np.ndarray:
+    """``q`` as a float array of shape (n,) or (..., n), finite, for joints ``variables``.
+
+    >>> joint_array([0, 1], ["theta1", "theta2"])
+    array([0., 1.])
+    """
+    n = len(variables)
+    names = ", ".join(map(str, variables))
+    try:
+        array = np.asarray(q, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"joint values must be numbers ({names}); got {q!r}. For symbolic "
+                        "results use fk_symbolic() and substitute there.") from exc
+    if array.ndim == 0 or array.shape[-1] != n:
+        raise ValueError(f"expected {n} joint values ({names}) as shape ({n},) or (N, {n}); "
+                         f"got shape {array.shape}")
+    bad = ~np.isfinite(array)
+    if bad.any():
+        where = np.argwhere(bad)[0]
+        raise ValueError(f"joint values must be finite; got {array[tuple(where)]} for "
+                         f"{variables[where[-1]]} at index {tuple(int(i) for i in where)}")
+    return array
+
+
+def symbols_by_name(symbols, values: dict) -> dict:
+    """Map ``values`` keyed by name (or symbol) onto the given sympy ``symbols``.
+
+    >>> import sympy as sp
+    >>> symbols_by_name({sp.Symbol("L1", positive=True)}, {"L1": 8})
+    {L1: 8}
+    """
+    by_name = {s.name: s for s in symbols}
+    out = {}
+    for key, value in values.items():
+        name = getattr(key, "name", key)
+        if name not in by_name:
+            known = ", ".join(sorted(by_name)) or "none"
+            raise KeyError(f"no symbolic parameter named {name!r} (this arm has: {known})")
+        out[by_name[name]] = value
+    return out

@@ -1,0 +1,79 @@
+"""Forward kinematics against hand derivations, symbolic vs numeric, batched vs single."""
+
+import numpy as np
+import sympy as sp
+from hypothesis import given
+from strategies import joint_values
+
+import robotlab as rl
+
+
+def report_hand_fk(q, L1=8, L2=8, L4=5, L5=4):
+    """Derived by hand from the geometry (notebook 02 derives it again in sympy).
+
+    Frame 3 sits at the end of the planar 2R chain with x3 at angle s3 = t1 + t2 + t3;
+    d4 slides along z4 = -y3; x4 = -x3 (theta4 = 180 deg); L4 runs along x4; z5 = z0, so
+    x5 is at angle s3 + pi + t5 and the tool is L5 along x5.
+    """
+    t1, t2, t3, d4, t5 = q
+    s3, s5 = t1 + t2 + t3, t1 + t2 + t3 + t5
+    x = L1 * np.cos(t1) + L2 * np.cos(t1 + t2) + d4 * np.sin(s3) - L4 * np.cos(s3) - L5 * np.cos(s5)
+    y = L1 * np.sin(t1) + L2 * np.sin(t1 + t2) - d4 * np.cos(s3) - L4 * np.sin(s3) - L5 * np.sin(s5)
+    c, s = np.cos(s5 + np.pi), np.sin(s5 + np.pi)
+    return np.array([[c, -s, 0, x], [s, c, 0, y], [0, 0, 1, 0], [0, 0, 0, 1]])
+
+
+@given(joint_values("RRRPR"))
+def test_report_arm_matches_hand_derivation(q):
+    np.testing.assert_allclose(rl.report_arm().fk(q), report_hand_fk(q), atol=1e-12)
+
+
+def test_report_arm_other_lengths():
+    q = [0.3, -0.7, 1.1, 2.5, -0.4]
+    arm = rl.report_arm(L1=3, L2=2, L4=1.5, L5=0.5)
+    np.testing.assert_allclose(arm.fk(q), report_hand_fk(q, 3, 2, 1.5, 0.5), atol=1e-12)
+
+
+def test_batched_equals_single_and_has_right_shape():
+    arm = rl.report_arm()
+    Q = np.random.default_rng(1).uniform(-3, 3, size=(50, 5))
+    batch = arm.fk(Q)
+    assert batch.shape == (50, 4, 4)
+    np.testing.assert_allclose(batch, np.array([arm.fk(q) for q in Q]), atol=1e-12)
+    assert arm.fk(Q.reshape(5, 10, 5)).shape == (5, 10, 4, 4)
+    assert arm.frames(Q).shape == (50, 7, 4, 4)
+
+
+def test_symbolic_fk_is_exact_and_simplified():
+    T = rl.report_arm().fk_symbolic()
+    assert not T.atoms(sp.Float)
+    t1, t2, t3, d4, t5 = rl.report_arm().variables
+    s3 = t1 + t2 + t3
+    expected_x = (8 * sp.cos(t1) + 8 * sp.cos(t1 + t2) + d4 * sp.sin(s3) - 5 * sp.cos(s3)
+                  - 4 * sp.cos(s3 + t5))
+    assert sp.expand(T[0, 3] - expected_x) == 0  # identical expression, not just equal
+    assert T[0, 0] == -sp.cos(s3 + t5)
+    assert list(T[2, :]) == [0, 0, 1, 0]
+
+
+def test_symbolic_lengths_and_subs():
+    L1, L2, L4, L5 = sp.symbols("L1 L2 L4 L5", positive=True)
+    arm = rl.report_arm(L1=L1, L2=L2, L4=L4, L5=L5)
+    assert arm.parameters == {L1, L2, L4, L5}
+    numeric = arm.subs(L1=8, L2=8, L4=5, L5=4)
+    q = [0.2, 0.4, -0.3, 1.0, 0.9]
+    np.testing.assert_allclose(numeric.fk(q), report_hand_fk(q), atol=1e-12)
+    at_q = arm.fk_symbolic().subs(dict(zip(arm.variables, q, strict=True)))
+    at_q = at_q.subs({L1: 8, L2: 8, L4: 5, L5: 4})
+    np.testing.assert_allclose(np.array(at_q, dtype=float), report_hand_fk(q), atol=1e-12)
+
+
+@given(joint_values("RRRPR"))
+def test_frames_chain_link_by_link(q):
+    """Each frame is the previous one times its link transform, evaluated independently."""
+    arm = rl.report_arm()
+    frames = arm.frames(q)
+    for k, link in enumerate(arm.dh.link_transforms()):
+        numeric_link = np.array(link.subs(dict(zip(arm.variables, q, strict=True))), dtype=float)
+        np.testing.assert_allclose(frames[k + 1], frames[k] @ numeric_link, atol=1e-9)
+    np.testing.assert_allclose(frames[-1], arm.fk(q), atol=1e-12)
