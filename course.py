@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""The course's commands. Needs only Python 3.11+; creates ./.venv from environment.txt.
+
+    python3 course.py lab        open the course: JupyterLab on notebooks/
+    python3 course.py test       run every test: ruff, unit tests, doctests, notebooks (nbval)
+    python3 course.py execute    re-execute notebooks in place in a fresh kernel (authors)
+    python3 course.py bench      run the benchmarks and print their table
+
+Extra arguments go to the tool: ``course.py test -k fk``, ``course.py lab --port 8890``,
+``course.py execute notebooks/02-forward-kinematics.ipynb``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+import venv
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+VENV = ROOT / ".venv"
+BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
+PYTHON = BIN / ("python.exe" if os.name == "nt" else "python")
+STAMP = VENV / ".robotlab-environment"
+ENV_FILES = ("environment.txt", "pyproject.toml")
+
+
+def environment_hash() -> str:
+    digest = hashlib.sha256()
+    for name in ENV_FILES:
+        digest.update((ROOT / name).read_bytes())
+    return digest.hexdigest()
+
+
+def ensure_environment() -> None:
+    """Create .venv and install environment.txt, unless it is already installed as is."""
+    if sys.version_info < (3, 11):  # noqa: UP036 - this script may be run by an old Python
+        sys.exit(f"robotlab needs Python 3.11 or newer; this is {sys.version.split()[0]}. "
+                 "Run this script with python3.11 (or newer).")
+    wanted = environment_hash()
+    if STAMP.exists() and STAMP.read_text() == wanted and PYTHON.exists():
+        return
+    if not PYTHON.exists():
+        print(f"Creating the course environment in {VENV} ...", flush=True)
+        venv.create(VENV, with_pip=True)
+    print("Installing environment.txt (a few minutes on a fresh machine) ...", flush=True)
+    run([PYTHON, "-m", "pip", "install", "--quiet", "--upgrade", "pip"])
+    run([PYTHON, "-m", "pip", "install", "--quiet", "-r", ROOT / "environment.txt"])
+    STAMP.write_text(wanted)
+
+
+def run(command: list, **kwargs) -> None:
+    result = subprocess.run([str(c) for c in command], cwd=ROOT, **kwargs)
+    if result.returncode:
+        sys.exit(result.returncode)
+
+
+def tool_env() -> dict:
+    env = dict(os.environ, PYTHONHASHSEED="0", JUPYTER_PLATFORM_DIRS="1",
+               PYDEVD_DISABLE_FILE_VALIDATION="1")
+    env["PATH"] = f"{BIN}{os.pathsep}{env.get('PATH', '')}"
+    return env
+
+
+def lab(args: list[str]) -> None:
+    run([PYTHON, "-m", "jupyter", "lab", "--notebook-dir", ROOT / "notebooks", *args],
+        env=tool_env())
+
+
+def test(args: list[str]) -> None:
+    env = dict(tool_env(), MPLBACKEND="Agg")
+    run([PYTHON, "-m", "ruff", "check", "."], env=env)
+    run([PYTHON, "-m", "pytest", *args], env=env)
+
+
+def execute(args: list[str]) -> None:
+    run([PYTHON, ROOT / "tools" / "execute_notebooks.py", *args], env=tool_env())
+
+
+def bench(args: list[str]) -> None:
+    run([PYTHON, ROOT / "benchmarks" / "run.py", *args], env=tool_env())
+
+
+COMMANDS = {"lab": lab, "test": test, "execute": execute, "bench": bench}
+
+
+def main() -> None:
+    if len(sys.argv) < 2 or sys.argv[1] not in COMMANDS:
+        sys.exit(__doc__)
+    ensure_environment()
+    COMMANDS[sys.argv[1]](sys.argv[2:])
+
+
+if __name__ == "__main__":
+    main()
