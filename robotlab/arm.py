@@ -71,15 +71,8 @@ class SerialArm:
     # --- symbolic ----------------------------------------------------------------------------
     @cached_property
     def _chain(self) -> list[sp.Matrix]:
-        """Unsimplified world transforms of base, frames 1..n and the tool."""
-        frames = [self.base]
-        for link in self.dh.link_transforms():
-            frames.append(frames[-1] * link)
-        frames.append(frames[-1] * self.tool)
-        return frames
-
-    @cached_property
-    def _simplified_chain(self) -> list[sp.Matrix]:
+        """World transforms of base, frames 1..n and the tool, simplified link by link
+        (which keeps every intermediate expression small)."""
         frames = [self.base.applyfunc(simplify_kinematic)]
         for link in [*self.dh.link_transforms(), self.tool]:
             frames.append((frames[-1] * link).applyfunc(simplify_kinematic))
@@ -87,7 +80,7 @@ class SerialArm:
 
     def frames_symbolic(self) -> list[sp.Matrix]:
         """Simplified symbolic transforms base->frame for base, frames 1..n and the tool."""
-        return list(self._simplified_chain)
+        return list(self._chain)
 
     def fk_symbolic(self) -> sp.Matrix:
         """The exact, simplified 0T_tool in the joint symbols.
@@ -96,11 +89,11 @@ class SerialArm:
         >>> report_arm().fk_symbolic()[2, :]
         Matrix([[0, 0, 1, 0]])
         """
-        return self._simplified_chain[-1]
+        return self._chain[-1]
 
     def jacobian_symbolic(self) -> sp.Matrix:
         """The simplified 6 x n geometric Jacobian at the tool point, rows [v; omega]."""
-        return self._jacobian_of(self._simplified_chain).applyfunc(simplify_kinematic)
+        return self._jacobian_of(self._chain).applyfunc(simplify_kinematic)
 
     def _jacobian_of(self, chain: list[sp.Matrix]) -> sp.Matrix:
         # Joint i moves about z of frame i (modified) or of frame i-1 (standard).

@@ -14,21 +14,23 @@ def joint_array(q, variables: Sequence) -> np.ndarray:
     array([0., 1.])
     """
     n = len(variables)
-    names = ", ".join(map(str, variables))
     try:
         array = np.asarray(q, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise TypeError(f"joint values must be numbers ({names}); got {q!r}. For symbolic "
-                        "results use fk_symbolic() and substitute there.") from exc
+        raise TypeError(f"joint values must be numbers ({_names(variables)}); got {q!r}. For "
+                        "symbolic results use fk_symbolic() and substitute there.") from exc
     if array.ndim == 0 or array.shape[-1] != n:
-        raise ValueError(f"expected {n} joint values ({names}) as shape ({n},) or (N, {n}); "
-                         f"got shape {array.shape}")
-    bad = ~np.isfinite(array)
-    if bad.any():
-        where = np.argwhere(bad)[0]
+        raise ValueError(f"expected {n} joint values ({_names(variables)}) as shape ({n},) or "
+                         f"(N, {n}); got shape {array.shape}")
+    if not np.isfinite(array).all():
+        where = np.argwhere(~np.isfinite(array))[0]
         raise ValueError(f"joint values must be finite; got {array[tuple(where)]} for "
                          f"{variables[where[-1]]} at index {tuple(int(i) for i in where)}")
     return array
+
+
+def _names(variables: Sequence) -> str:
+    return ", ".join(map(str, variables))
 
 
 def symbols_by_name(symbols, values: dict) -> dict:
