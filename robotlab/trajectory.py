@@ -1,0 +1,203 @@
+"""Joint trajectories: point-to-point profiles and piecewise joint programs, vectorized.
+
+A :class:`JointProgram` is the report's if/elif ladder (section 2.3) as data: a start
+posture and a list of :class:`Segment` s, each lasting ``duration`` seconds and moving some
+joints to new values while the others hold. Between waypoints every joint follows one
+:class:`Profile` (linear, as in the report, or smooth).
+
+>>> program = JointProgram([0.0, 0.0], [Segment(2.0, {"q2": 1.0})], names=["q1", "q2"])
+>>> program.positions([0.0, 1.0, 2.0])[:, 1].tolist()
+[0.0, 0.5, 1.0]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+# --- point-to-point profiles, in normalized time s = t / T in [0, 1] --------------------------
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A rest-to-rest shape s -> (position, velocity, acceleration), all normalized:
+    position goes 0 -> 1 as s goes 0 -> 1; velocity is d/ds, acceleration d2/ds2."""
+
+    name: str
+    blend: float = 0.25  # trapezoid only: fraction of the time spent accelerating
+
+    def __call__(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
+        if self.name == "linear":
+            return s, np.ones_like(s), np.zeros_like(s)
+        if self.name == "cubic":
+            return 3 * s**2 - 2 * s**3, 6 * s - 6 * s**2, 6 - 12 * s
+        if self.name == "quintic":
+            return (10 * s**3 - 15 * s**4 + 6 * s**5, 30 * s**2 - 60 * s**3 + 30 * s**4,
+                    60 * s - 180 * s**2 + 120 * s**3)
+        if self.name == "trapezoid":
+            return _trapezoid(s, self.blend)
+        raise ValueError(f"unknown profile {self.name!r}; expected linear, cubic, quintic or "
+                         "trapezoid")
+
+
+def _trapezoid(s: np.ndarray, b: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    if not 0 < b <= 0.5:
+        raise ValueError(f"trapezoid blend must be in (0, 0.5], got {b}")
+    v = 1 / (1 - b)  # cruise velocity that covers the distance 1 in time 1
+    a = v / b
+    rising, falling = s < b, s > 1 - b
+    pos = np.where(rising, a * s**2 / 2, np.where(falling, 1 - a * (1 - s) ** 2 / 2,
+                                                   v * (s - b / 2)))
+    vel = np.where(rising, a * s, np.where(falling, a * (1 - s), v))
+    acc = np.where(rising, a, np.where(falling, -a, 0.0))
+    return pos, vel, acc
+
+
+LINEAR, CUBIC, QUINTIC = Profile("linear"), Profile("cubic"), Profile("quintic")
+
+
+def trapezoid(blend: float = 0.25) -> Profile:
+    """Trapezoidal velocity: constant acceleration for ``blend`` of the time, cruise, brake."""
+    return Profile("trapezoid", blend)
+
+
+# --- polynomials with boundary velocities (and accelerations) ---------------------------------
+
+
+def cubic_coefficients(q0, q1, T: float, v0=0.0, v1=0.0) -> np.ndarray:  # noqa: N803
+    """Coefficients c0..c3 of q(t) = sum c_k t^k with q(0)=q0, q(T)=q1, q'(0)=v0, q'(T)=v1.
+
+    >>> cubic_coefficients(0, 1, 1).tolist()
+    [0.0, 0.0, 3.0, -2.0]
+    """
+    q0, q1, v0, v1 = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (q0, q1, v0, v1)))
+    dq = q1 - q0
+    return np.stack([q0, v0, (3 * dq - (2 * v0 + v1) * T) / T**2,
+                     (-2 * dq + (v0 + v1) * T) / T**3], axis=-1)
+
+
+def quintic_coefficients(q0, q1, T: float, v0=0.0, v1=0.0, a0=0.0, a1=0.0) -> np.ndarray:  # noqa: N803
+    """Coefficients c0..c5 matching position, velocity and acceleration at t = 0 and t = T."""
+    q0, q1, v0, v1, a0, a1 = np.broadcast_arrays(
+        *(np.asarray(x, dtype=float) for x in (q0, q1, v0, v1, a0, a1)))
+    dq = q1 - q0
+    c3 = (20 * dq - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T**2) / (2 * T**3)
+    c4 = (-30 * dq + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T**2) / (2 * T**4)
+    c5 = (12 * dq - 6 * (v1 + v0) * T + (a1 - a0) * T**2) / (2 * T**5)
+    return np.stack([q0, v0, a0 / 2, c3, c4, c5], axis=-1)
+
+
+def polyval(coefficients: np.ndarray, t, derivative: int = 0) -> np.ndarray:
+    """Evaluate sum c_k t^k (or its ``derivative``) at times t; coefficients (..., K).
+
+    >>> polyval(np.array([0.0, 0.0, 3.0, -2.0]), [0.5, 1.0]).tolist()
+    [0.5, 1.0]
+    """
+    poly = np.polynomial.polynomial
+    c = np.moveaxis(np.asarray(coefficients, dtype=float), -1, 0)
+    for _ in range(derivative):
+        c = poly.polyder(c, axis=0)
+    return np.moveaxis(poly.polyval(np.asarray(t, dtype=float), c, tensor=True), -1, 0)
+
+
+# --- piecewise joint programs ---------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Segment:
+    """``duration`` seconds in which the joints named in ``moves`` go to the given values."""
+
+    duration: float
+    moves: Mapping[str, float]
+
+
+class JointProgram:
+    """A start posture and segments; sampled at any times, all at once.
+
+    ``positions(t)``, ``velocities(t)`` and ``accelerations(t)`` return arrays of shape
+    (len(t), n). Times before 0 or after the end hold the first or last posture.
+    """
+
+    def __init__(self, start: Sequence[float], segments: Sequence[Segment],
+                 names: Sequence[str], profile: Profile = LINEAR):
+        self.names = [str(n) for n in names]
+        start = np.asarray(start, dtype=float)
+        if start.shape != (len(self.names),):
+            raise ValueError(f"start needs {len(self.names)} values ({', '.join(self.names)}), "
+                             f"got shape {start.shape}")
+        if not segments:
+            raise ValueError("a joint program needs at least one segment")
+        waypoints = [start]
+        for k, seg in enumerate(segments, start=1):
+            if not seg.duration > 0:
+                raise ValueError(f"segment {k}: duration must be positive, got {seg.duration}")
+            unknown = set(seg.moves) - set(self.names)
+            if unknown:
+                raise ValueError(f"segment {k} moves unknown joints {sorted(unknown)}; "
+                                 f"joints are {self.names}")
+            nxt = waypoints[-1].copy()
+            for name, value in seg.moves.items():
+                nxt[self.names.index(name)] = value
+            waypoints.append(nxt)
+        self.segments = list(segments)
+        self.profile = profile
+        self.waypoints = np.array(waypoints)  # (segments + 1, n)
+        self.boundaries = np.concatenate([[0.0], np.cumsum([s.duration for s in segments])])
+
+    @property
+    def duration(self) -> float:
+        return float(self.boundaries[-1])
+
+    def with_profile(self, profile: Profile) -> JointProgram:
+        """The same waypoints and timing, moved with another profile (e.g. QUINTIC)."""
+        return JointProgram(self.waypoints[0], self.segments, self.names, profile)
+
+    def _evaluate(self, t, which: int) -> np.ndarray:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        last = len(self.segments) - 1
+        k = np.clip(np.searchsorted(self.boundaries, t, side="right") - 1, 0, last)
+        duration = np.diff(self.boundaries)[k]
+        s = (t - self.boundaries[k]) / duration
+        shape = self.profile(s)[which] / duration ** which
+        if which:  # hold still outside the program
+            shape = np.where((t < 0) | (t > self.duration), 0.0, shape)
+        delta = self.waypoints[k + 1] - self.waypoints[k]
+        base = self.waypoints[k] if which == 0 else 0.0
+        return base + delta * shape[:, None]
+
+    def positions(self, t) -> np.ndarray:
+        """Joint values at times t: shape (len(t), n)."""
+        return self._evaluate(t, 0)
+
+    def velocities(self, t) -> np.ndarray:
+        """Joint velocities at times t (per second)."""
+        return self._evaluate(t, 1)
+
+    def accelerations(self, t) -> np.ndarray:
+        """Joint accelerations at times t (per second squared)."""
+        return self._evaluate(t, 2)
+
+
+def report_program(profile: Profile = LINEAR) -> JointProgram:
+    """The report's joint program (section 2.3, Figure 2): five 5-second segments.
+
+    0-5 s d4 0 -> 5; 5-10 s theta2 0 -> 90 deg; 10-15 s theta5 0 -> -90 deg;
+    15-20 s theta3 0 -> 180 deg; 20-25 s theta1 0 -> -90 deg.
+
+    >>> report_program().positions([25.0]).round(4).tolist()
+    [[-1.5708, 1.5708, 3.1416, 5.0, -1.5708]]
+    """
+    half, full = np.pi / 2, np.pi
+    segments = [Segment(5, {"d4": 5}), Segment(5, {"theta2": half}),
+                Segment(5, {"theta5": -half}), Segment(5, {"theta3": full}),
+                Segment(5, {"theta1": -half})]
+    return JointProgram(np.zeros(5), segments, ["theta1", "theta2", "theta3", "d4", "theta5"],
+                        profile)
+
+
+def report_times(step: float = 0.01, end: float = 25.0) -> np.ndarray:
+    """The report's time vector t = 0:0.01:25 (2501 samples)."""
+    return np.linspace(0.0, end, round(end / step) + 1)

@@ -1,0 +1,116 @@
+"""Trajectories: the report's program against its MATLAB ladder, profiles against their
+boundary conditions, velocities against finite differences."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import robotlab as rl
+from robotlab import trajectory as tr
+
+
+def report_ladder(t):
+    """The report's MATLAB if/elif ladder (section 2.3), transcribed."""
+    pi = np.pi
+    if t < 5:
+        return [0, 0, 0, 1 * t, 0]
+    if t < 10:
+        return [0, pi / 10 * t - pi / 2, 0, 5, 0]
+    if t < 15:
+        return [0, pi / 2, 0, 5, -pi / 10 * t + pi]
+    if t < 20:
+        return [0, pi / 2, pi / 5 * t - 3 * pi, 5, -pi / 2]
+    return [-pi / 10 * t + 2 * pi, pi / 2, pi, 5, -pi / 2]
+
+
+def test_report_program_equals_the_matlab_ladder():
+    t = tr.report_times()
+    assert t.shape == (2501,) and t[1] == pytest.approx(0.01) and t[-1] == 25
+    expected = np.array([report_ladder(ti) for ti in t])
+    np.testing.assert_allclose(tr.report_program().positions(t), expected, atol=1e-12)
+
+
+def test_segment_boundary_tool_positions_by_hand():
+    """Worked out on paper from the arm's geometry (notebook 03 shows the working)."""
+    Q = tr.report_program().positions([0, 5, 10, 15, 20, 25])
+    tool = rl.report_arm().fk(Q)[:, :2, 3]
+    hand = [(7, 0), (7, -5), (13, -1), (9, 3), (7, 13), (13, -7)]
+    np.testing.assert_allclose(tool, hand, atol=1e-12)
+
+
+@pytest.mark.parametrize("profile", [tr.LINEAR, tr.CUBIC, tr.QUINTIC, tr.trapezoid(0.2)])
+def test_profiles_go_from_0_to_1_and_integrate(profile):
+    s = np.linspace(0, 1, 20001)
+    pos, vel, acc = profile(s)
+    assert pos[0] == pytest.approx(0) and pos[-1] == pytest.approx(1)
+    np.testing.assert_allclose(np.gradient(pos, s)[1:-1], vel[1:-1], atol=2e-3)
+    if profile.name != "linear":
+        assert vel[0] == pytest.approx(0) and vel[-1] == pytest.approx(0, abs=1e-12)
+        smooth = np.abs(np.gradient(acc)) < 1e-3  # leave out the trapezoid's acceleration jumps
+        np.testing.assert_allclose(np.gradient(vel, s)[smooth][5:-5], acc[smooth][5:-5],
+                                   atol=1e-3 * np.abs(acc).max())
+
+
+def test_quintic_has_zero_boundary_acceleration_and_known_peak():
+    _, vel, acc = tr.QUINTIC(np.array([0.0, 0.5, 1.0]))
+    assert acc[0] == acc[-1] == 0
+    assert vel[1] == pytest.approx(1.875)  # 30/16: the classic peak of the 3-4-5 polynomial
+
+
+@given(st.floats(-3, 3), st.floats(-3, 3), st.floats(0.5, 4), st.floats(-2, 2), st.floats(-2, 2),
+       st.floats(-2, 2), st.floats(-2, 2))
+def test_quintic_coefficients_solve_the_boundary_conditions(q0, q1, T, v0, v1, a0, a1):
+    """Compare with a direct solve of the 6x6 boundary-condition system."""
+    rows = []
+    for t in (0, T):
+        rows += [[t**k for k in range(6)], [k * t ** (k - 1) if k else 0 for k in range(6)],
+                 [k * (k - 1) * t ** (k - 2) if k > 1 else 0 for k in range(6)]]
+    expected = np.linalg.solve(np.array(rows, dtype=float), [q0, v0, a0, q1, v1, a1])
+    np.testing.assert_allclose(tr.quintic_coefficients(q0, q1, T, v0, v1, a0, a1), expected,
+                               atol=1e-8, rtol=1e-8)
+
+
+def test_cubic_coefficients_meet_positions_and_velocities():
+    c = tr.cubic_coefficients([0, 1], [2, -1], 3.0, v0=[0.5, 0], v1=[0, 1])
+    np.testing.assert_allclose(tr.polyval(c, [0, 3]), [[0, 1], [2, -1]], atol=1e-12)
+    np.testing.assert_allclose(tr.polyval(c, [0, 3], 1), [[0.5, 0], [0, 1]], atol=1e-12)
+
+
+@pytest.mark.parametrize("profile", [tr.LINEAR, tr.QUINTIC, tr.trapezoid()])
+def test_program_velocities_are_derivatives_of_positions(profile):
+    program = tr.report_program(profile)
+    t = np.linspace(0.001, 24.999, 4000)
+    h = 1e-6
+    fd = (program.positions(t + h) - program.positions(t - h)) / (2 * h)
+    boundary = np.isclose(t[:, None] % 5, 0, atol=2e-6) | np.isclose(t[:, None] % 5, 5, atol=2e-6)
+    np.testing.assert_allclose(np.where(boundary, 0, fd),
+                               np.where(boundary, 0, program.velocities(t)), atol=1e-5)
+
+
+def test_smooth_program_keeps_waypoints_and_holds_outside():
+    linear, smooth = tr.report_program(), tr.report_program(tr.QUINTIC)
+    knots = np.arange(0, 26, 5.0)
+    np.testing.assert_allclose(smooth.positions(knots), linear.positions(knots), atol=1e-12)
+    np.testing.assert_allclose(smooth.velocities(knots), 0, atol=1e-12)
+    np.testing.assert_allclose(linear.positions([-1, 30]), linear.positions([0, 25]))
+    np.testing.assert_allclose(linear.velocities([-1, 30]), 0)
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    (dict(start=[0, 0, 0]), "start needs 2 values"),
+    (dict(segments=[]), "at least one segment"),
+    (dict(segments=[tr.Segment(0, {"a": 1})]), "duration must be positive"),
+    (dict(segments=[tr.Segment(1, {"c": 1})]), r"unknown joints \['c'\]"),
+])
+def test_program_errors(kwargs, message):
+    args = dict(start=[0, 0], segments=[tr.Segment(1, {"a": 1})], names=["a", "b"]) | kwargs
+    with pytest.raises(ValueError, match=message):
+        tr.JointProgram(**args)
+
+
+def test_profile_errors():
+    with pytest.raises(ValueError, match="unknown profile 'bang'"):
+        tr.Profile("bang")(0.5)
+    with pytest.raises(ValueError, match="blend must be in"):
+        tr.trapezoid(0.7)(0.5)
