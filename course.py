@@ -70,9 +70,8 @@ def lab(args: list[str]) -> None:
 
 
 def test(args: list[str]) -> None:
-    env = dict(tool_env(), MPLBACKEND="Agg")
-    run([PYTHON, "-m", "ruff", "check", "."], env=env)
-    run([PYTHON, "-m", "pytest", *args], env=env)
+    run([PYTHON, "-m", "ruff", "check", "."], env=tool_env())
+    run([PYTHON, "-m", "pytest", *args], env=tool_env())
 
 
 def execute(args: list[str]) -> None:

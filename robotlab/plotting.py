@@ -56,18 +56,23 @@ class ArmDrawing:
         self.slides = [self.ax.plot([], [], ls="", marker="s", ms=14, mfc="none", mec=SLIDE_COLOR,
                                     mew=2.5, **style)[0] for _ in self._prismatic]
         (self.tool,) = self.ax.plot([], [], "^", ms=10, color=TOOL_COLOR, **style)
-        self.frame_axes = []
+        self.frame_axes, self.frame_labels = [], []
         self._frame_scale = frame_scale
         if show_frames:
             for _ in range(arm.n + 2):
                 x_axis = self.ax.plot([], [], "-", color="#d62728", lw=1.2, alpha=alpha, zorder=4)
                 y_axis = self.ax.plot([], [], "-", color="#2ca02c", lw=1.2, alpha=alpha, zorder=4)
                 self.frame_axes.append((x_axis[0], y_axis[0]))
+                self.frame_labels.append(self.ax.annotate(
+                    "", (0, 0), xytext=(4, -12), textcoords="offset points", fontsize=8,
+                    color="0.25", alpha=alpha))
         self.ax.set_aspect("equal", adjustable="datalim")
         self.ax.set_xlabel(f"X0 [{LENGTH_UNIT}]")
         self.ax.set_ylabel(f"Y0 [{LENGTH_UNIT}]")
         self.ax.grid(True, alpha=0.3)
         self.update(q)
+        self.ax.relim()
+        self.ax.autoscale_view()
 
     def update(self, q) -> None:
         """Move every artist to posture q (no new artists are made)."""
@@ -85,14 +90,21 @@ class ArmDrawing:
         if not self.frame_axes:
             return
         scale = self._frame_scale or 0.08 * max(np.ptp(origins, axis=0).max(), 1.0)
-        for (x_axis, y_axis), frame in zip(self.frame_axes, frames, strict=True):
+        names = ["0", *map(str, range(1, self.arm.n + 1)), "tool"]
+        shown: dict[int, list[str]] = {}  # frames at one point share one label: "0,1"
+        for k, ((x_axis, y_axis), frame) in enumerate(zip(self.frame_axes, frames, strict=True)):
             p = frame[:2, 3]
             x_axis.set_data(*np.c_[p, p + scale * frame[:2, 0]])
             y_axis.set_data(*np.c_[p, p + scale * frame[:2, 1]])
+            first = next(j for j in range(k + 1) if np.allclose(origins[j], p, atol=1e-9))
+            shown.setdefault(first, []).append(names[k])
+        for k, text in enumerate(self.frame_labels):
+            text.xy = tuple(origins[k])
+            text.set_text(",".join(shown.get(k, [])))
 
     def artists(self) -> list:
         return [self.links, self.joints, *self.slides, self.tool,
-                *[a for pair in self.frame_axes for a in pair]]
+                *[a for pair in self.frame_axes for a in pair], *self.frame_labels]
 
 
 def reach(arm: SerialArm, Q) -> float:  # noqa: N803
@@ -184,17 +196,17 @@ def plot_workspace(arm: SerialArm, low, high, samples: int = 20000, ax=None, see
 
 
 def animate(arm: SerialArm, t, Q, frames: int = 50, interval: int = 100,  # noqa: N803
-            figsize=(5, 5)) -> FuncAnimation:
+            figsize=(4.5, 4.5), dpi: int = 72) -> FuncAnimation:
     """An animation of the arm following Q(t), with the tool's trace; ``frames`` samples of t.
 
     In a notebook: ``IPython.display.HTML(animate(...).to_jshtml())`` works without a kernel.
     """
-    fig, ax = plt.subplots(figsize=figsize, layout="constrained")
+    fig, ax = plt.subplots(figsize=figsize, dpi=dpi, layout="constrained")
     index = np.linspace(0, len(t) - 1, frames).round().astype(int)
     tool = arm.fk(Q)[:, :2, 3]
     plot_path(tool, ax, color="0.7", lw=1, ls="--")
-    set_limits(ax, reach(arm, Q))
     drawing = ArmDrawing(arm, Q[0], ax)
+    set_limits(ax, reach(arm, Q))
     (trace,) = ax.plot([], [], "-", color=TOOL_COLOR, lw=2)
     title = ax.set_title("")
 
@@ -208,3 +220,22 @@ def animate(arm: SerialArm, t, Q, frames: int = 50, interval: int = 100,  # noqa
     anim = FuncAnimation(fig, step, frames=len(index), interval=interval, blit=False)
     plt.close(fig)
     return anim
+
+
+def plot_frames_3d(transforms, labels: Sequence[str], ax=None, scale: float = 1.0):
+    """Coordinate frames in 3D: x red, y green, z blue, each labelled at its origin."""
+    if ax is None:
+        ax = plt.figure(figsize=(6, 6), layout="constrained").add_subplot(projection="3d")
+    for transform, label in zip(transforms, labels, strict=True):
+        transform = np.asarray(transform, dtype=float)
+        origin = transform[:3, 3]
+        for axis, color, name in zip(transform[:3, :3].T, ("#d62728", "#2ca02c", "#1f77b4"), "xyz",
+                                     strict=True):
+            tip = origin + scale * axis
+            ax.plot(*np.c_[origin, tip], color=color, lw=2)
+            ax.text(*(origin + 1.12 * scale * axis), f"{name}{label}", color=color, fontsize=9)
+        ax.scatter(*origin, color="k", s=15)
+    ax.set_xlabel(f"x [{LENGTH_UNIT}]")
+    ax.set_ylabel(f"y [{LENGTH_UNIT}]")
+    ax.set_zlabel(f"z [{LENGTH_UNIT}]")
+    return ax

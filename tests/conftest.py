@@ -1,9 +1,6 @@
-"""Shared test settings: no GUI backend; hypothesis without deadlines (first calls compile)."""
+"""Shared test settings: hypothesis without deadlines (the first call compiles a kernel)."""
 
-import matplotlib
 from hypothesis import settings
-
-matplotlib.use("Agg")
 
 settings.register_profile("robotlab", deadline=None, max_examples=60)
 settings.load_profile("robotlab")
