@@ -21,16 +21,10 @@ import numpy as np
 import sympy as sp
 
 import robotlab as rl
+from robotlab.report_code import ma_trans
 
 RESULTS = Path(__file__).resolve().parent / "results" / "latest.json"
 SAMPLES = 2501  # the report's t = 0:0.01:25
-
-
-def ma_trans(alfa, a, d, theta):
-    """The report's MATLAB link matrix, in plain numpy: the simple way."""
-    cA, sA, cQ, sQ = np.cos(alfa), np.sin(alfa), np.cos(theta), np.sin(theta)  # noqa: N806
-    return np.array([[cQ, -sQ, 0, a], [sQ * cA, cQ * cA, -sA, -sA * d],
-                     [sQ * sA, cQ * sA, cA, cA * d], [0, 0, 0, 1]])
 
 
 def numpy_loop_fk(Q):  # noqa: N803

@@ -18,8 +18,10 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
+from . import ik
 from .codegen import Kernel
 from .dh import DHTable
+from .errors import UnreachableError
 from .exact import simplify_kinematic
 from .validation import joint_array, symbols_by_name
 
@@ -134,6 +136,73 @@ class SerialArm:
     def jacobian(self, q) -> np.ndarray:
         """Geometric Jacobian at the tool point in the base frame: (6, n), rows [v; omega]."""
         return self._jacobian_kernel(joint_array(q, self.variables))[..., 0, :, :]
+
+
+    # --- inverse kinematics --------------------------------------------------------------------
+    @cached_property
+    def planar_links(self) -> tuple[float, float]:
+        """(L1, L2) if joints 1-3 form a planar RRR chain (as in the report), else ValueError."""
+        rows = self.dh.joints[:3]
+        planar = (self.dh.convention == "modified" and len(rows) == 3
+                  and all(j.kind == "revolute" and j.alpha == 0 and j.d == 0 and j.theta == 0
+                          for j in rows) and rows[0].a == 0 and self.base == sp.eye(4))
+        if not planar or self.parameters:
+            raise ValueError(f"{self.name}: ik_frame3 needs joints 1-3 to be a planar RRR chain "
+                             "(modified DH, alpha = d = 0, a0 = 0) with numeric lengths")
+        return float(rows[1].a), float(rows[2].a)
+
+    def ik_frame3(self, x, y=None, phi=None, branch: int = 1) -> np.ndarray:
+        """[theta1, theta2, theta3] putting frame 3's origin at (x, y) with x3 at angle phi.
+
+        The report's problem (section 3.2). ``branch`` is the sign of theta2 (+1 elbow one
+        way, -1 the other). Vectorized: arrays broadcast, or one array of targets of shape
+        (..., 3); the result has shape (..., 3). Unreachable targets raise
+        :class:`~robotlab.UnreachableError` (its ``mask`` marks them).
+
+        >>> from robotlab import report_arm
+        >>> q = report_arm().ik_frame3(8, 8, np.pi / 2)
+        >>> np.degrees(q).round(6).tolist()
+        [0.0, 90.0, 0.0]
+        """
+        L1, L2 = self.planar_links  # noqa: N806
+        x, y, phi = ik.split_targets(x, y, phi)
+        return ik.planar_3r_ik(x, y, phi, L1, L2, branch)
+
+    def ik_tool(self, x, y, psi, rest, branch: int = 1) -> np.ndarray:
+        """All n joint values putting the tool at (x, y) with its x axis at angle ``psi``.
+
+        The arm is redundant (n joints, 3 task coordinates), so the joints after frame 3
+        (for the report's arm: d4, theta5) are given in ``rest``, shape (..., n - 3); joints
+        1-3 then follow in closed form from frame 3's pose, T_03 = T_target (T_3,tool)^-1.
+        """
+        rest = np.asarray(rest, dtype=float)
+        m = self.n - 3
+        if rest.shape[-1:] != (m,):
+            names = ", ".join(map(str, self.variables[3:]))
+            raise ValueError(f"rest must hold the {m} joints after frame 3 ({names}); "
+                             f"got shape {rest.shape}")
+        x, y, psi = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, psi)))
+        rest = np.broadcast_to(rest, (*x.shape, m))
+        q = np.concatenate([np.zeros((*x.shape, 3)), rest], axis=-1)
+        frames = self.frames(q)
+        wrist = np.linalg.inv(frames[..., 3, :, :]) @ frames[..., -1, :, :]  # T_3,tool(rest)
+        if not (np.allclose(wrist[..., 2, :], [0, 0, 1, 0]) and np.allclose(wrist[..., :2, 2], 0)):
+            raise ValueError(f"{self.name}: the joints after frame 3 take the tool out of the "
+                             "XY plane; ik_tool solves planar arms only")
+        target = np.zeros((*x.shape, 4, 4))
+        target[...] = np.eye(4)
+        c, s = np.cos(psi), np.sin(psi)
+        target[..., 0, 0], target[..., 0, 1], target[..., 1, 0], target[..., 1, 1] = c, -s, s, c
+        target[..., 0, 3], target[..., 1, 3] = x, y
+        frame3 = target @ np.linalg.inv(wrist)
+        phi = np.arctan2(frame3[..., 1, 0], frame3[..., 0, 0])
+        try:
+            first = self.ik_frame3(frame3[..., 0, 3], frame3[..., 1, 3], phi, branch)
+        except UnreachableError as exc:
+            raise UnreachableError(f"tool target needs frame 3 out of reach for the chosen "
+                                   f"{', '.join(map(str, self.variables[3:]))}: {exc}",
+                                   exc.mask, exc.distance) from None
+        return np.concatenate([first, rest], axis=-1)
 
 
 def geometric_jacobian(axis_frames: Sequence[sp.Matrix], tool: sp.Matrix,

@@ -18,7 +18,9 @@ from .transforms import translation
 def report_arm(L1=8, L2=8, L4=5, L5=4) -> SerialArm:  # noqa: N803 - the report's names
     """The report's RRR-P-R arm (Table 1): theta1, theta2, theta3, d4 (theta4 = 180 deg), theta5.
 
-    The tool point is [L5, 0, 0] in frame 5. Lengths may be sympy symbols:
+    The tool point is [L5, 0, 0] in frame 5. The revolute joints turn freely; the slide d4 is
+    limited to [0, 5] (the report states no limits; its program uses this stroke). Lengths
+    may be sympy symbols:
 
     >>> L1 = sp.Symbol("L1", positive=True)
     >>> report_arm(L1=L1).parameters
@@ -28,10 +30,13 @@ def report_arm(L1=8, L2=8, L4=5, L5=4) -> SerialArm:  # noqa: N803 - the report'
         revolute(),
         revolute(a=L1),
         revolute(a=L2),
-        prismatic(alpha=sp.pi / 2, theta=sp.pi),
+        prismatic(alpha=sp.pi / 2, theta=sp.pi, limits=D4_LIMITS),
         revolute(alpha=sp.pi / 2, a=L4),
     ])
     return SerialArm(table, tool=translation(exact_length(L5)), name="report arm (RRR-P-R)")
+
+
+D4_LIMITS = (0.0, 5.0)  # the slide's stroke: the report's program uses d4 in [0, 5]
 
 
 def planar_2r(L1=1, L2=1) -> SerialArm:  # noqa: N803

@@ -201,3 +201,15 @@ def report_program(profile: Profile = LINEAR) -> JointProgram:
 def report_times(step: float = 0.01, end: float = 25.0) -> np.ndarray:
     """The report's time vector t = 0:0.01:25 (2501 samples)."""
     return np.linspace(0.0, end, round(end / step) + 1)
+
+
+def report_rectangle() -> JointProgram:
+    """The Cartesian rectangle of section 3.3 (Figure 5) over t = 0..20 s: x in [1, 6],
+    y in [-5, 5], corners (1, 5) -> (1, -5) -> (6, -5) -> (6, 5) -> (1, 5), 5 s per side.
+
+    >>> report_rectangle().positions([0.0, 7.5]).tolist()
+    [[1.0, 5.0], [3.5, -5.0]]
+    """
+    sides = [Segment(5, {"y": -5}), Segment(5, {"x": 6}), Segment(5, {"y": 5}),
+             Segment(5, {"x": 1})]
+    return JointProgram([1.0, 5.0], sides, ["x", "y"])

@@ -10,20 +10,12 @@ import pytest
 import sympy as sp
 
 import robotlab as rl
+from robotlab.report_code import ma_trans
 
 # >> [T43]=ma_trans(pi/2,0,0,pi) and >> [T54]=ma_trans(pi/2,7,0,0), as printed.
 REPORT_T43 = np.array([[-1, 0, 0, 0], [0, 0, -1, 0], [0, -1, 0, 0], [0, 0, 0, 1]])
 REPORT_T54 = np.array([[1, 0, 0, 7], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 REPORT_T21 = np.array([[1, 0, 0, 8], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
-
-
-def ma_trans(alfa, a, d, theta):
-    """The report's MATLAB function, transcribed line by line."""
-    cA, sA, cQ, sQ = np.cos(alfa), np.sin(alfa), np.cos(theta), np.sin(theta)
-    return np.array([[cQ, -sQ, 0, a],
-                     [sQ * cA, cQ * cA, -sA, -sA * d],
-                     [sQ * sA, cQ * sA, cA, cA * d],
-                     [0, 0, 0, 1]])
 
 
 @pytest.mark.parametrize(("row", "expected"), [

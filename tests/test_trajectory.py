@@ -8,26 +8,13 @@ from hypothesis import strategies as st
 
 import robotlab as rl
 from robotlab import trajectory as tr
-
-
-def report_ladder(t):
-    """The report's MATLAB if/elif ladder (section 2.3), transcribed."""
-    pi = np.pi
-    if t < 5:
-        return [0, 0, 0, 1 * t, 0]
-    if t < 10:
-        return [0, pi / 10 * t - pi / 2, 0, 5, 0]
-    if t < 15:
-        return [0, pi / 2, 0, 5, -pi / 10 * t + pi]
-    if t < 20:
-        return [0, pi / 2, pi / 5 * t - 3 * pi, 5, -pi / 2]
-    return [-pi / 10 * t + 2 * pi, pi / 2, pi, 5, -pi / 2]
+from robotlab.report_code import joint_ladder
 
 
 def test_report_program_equals_the_matlab_ladder():
     t = tr.report_times()
     assert t.shape == (2501,) and t[1] == pytest.approx(0.01) and t[-1] == 25
-    expected = np.array([report_ladder(ti) for ti in t])
+    expected = np.array([joint_ladder(ti) for ti in t])
     np.testing.assert_allclose(tr.report_program().positions(t), expected, atol=1e-12)
 
 

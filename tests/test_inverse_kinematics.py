@@ -1,0 +1,174 @@
+"""Inverse kinematics: FK of IK gives the target back, branches, boundaries, errors."""
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+import robotlab as rl
+from robotlab import ik
+from robotlab import report_code as report
+from robotlab import trajectory as tr
+
+ARM = rl.report_arm()
+coords = st.floats(-16.5, 16.5, allow_nan=False)
+angles = st.floats(-np.pi, np.pi, allow_nan=False)
+
+
+def frame3_pose(arm, q):
+    """(x, y, phi) of frame 3 by forward kinematics."""
+    T3 = arm.frames(q)[..., 3, :, :]
+    return T3[..., 0, 3], T3[..., 1, 3], np.arctan2(T3[..., 1, 0], T3[..., 0, 0])
+
+
+@given(coords, coords, angles, st.sampled_from([1, -1]))
+def test_fk_of_ik_frame3_is_the_target(x, y, phi, branch):
+    assume(np.hypot(x, y) <= 16)
+    q3 = ARM.ik_frame3(x, y, phi, branch)
+    gx, gy, gphi = frame3_pose(ARM, np.r_[q3, 0, 0])
+    np.testing.assert_allclose([gx, gy], [x, y], atol=1e-9)
+    assert abs(ik.wrap(gphi - phi)) < 1e-9
+    assert np.sin(q3[1]) * branch >= -1e-9  # the branch is the sign of theta2 (pi: both)
+
+
+@given(st.floats(0, 2 * np.pi), st.floats(0.5, 3), st.floats(0.5, 3))
+def test_exact_at_the_outer_and_inner_boundary(direction, L1, L2):
+    """Stretched (theta2 = 0) and folded (theta2 = pi): both branches give the target. At the
+    folded boundary theta1 is ill-conditioned (rounding in cos theta2 is amplified by
+    L2 / |L1 - L2|), so there the branches are compared through their FK only."""
+    arm = rl.planar_3r(L1, L2, 1)
+    for r, theta2 in ((L1 + L2, 0.0), (abs(L1 - L2), np.pi)):
+        x, y = r * np.cos(direction), r * np.sin(direction)
+        up, down = arm.ik_frame3(x, y, 0.3, +1), arm.ik_frame3(x, y, 0.3, -1)
+        for q in (up, down):
+            assert abs(ik.wrap(q[1] - theta2)) < 1e-6
+            gx, gy, _ = frame3_pose(arm, q)
+            np.testing.assert_allclose([gx, gy], [x, y], atol=1e-6)
+        if theta2 == 0.0:
+            np.testing.assert_allclose(ik.wrap(up - down), 0, atol=1e-7)
+
+
+def test_origin_is_defined():
+    q = ARM.ik_frame3(0, 0, 0.5)
+    np.testing.assert_allclose(q, [0, np.pi, ik.wrap(0.5 - np.pi)], atol=1e-12)
+
+
+def test_vectorized_equals_scalar_and_shapes():
+    rng = np.random.default_rng(5)
+    r, a = rng.uniform(0, 16, 200), rng.uniform(-np.pi, np.pi, 200)
+    targets = np.stack([r * np.cos(a), r * np.sin(a), rng.uniform(-3, 3, 200)], axis=-1)
+    batch = ARM.ik_frame3(targets, branch=-1)
+    assert batch.shape == (200, 3)
+    np.testing.assert_allclose(batch, [ARM.ik_frame3(*t, branch=-1) for t in targets], atol=1e-12)
+    assert ARM.ik_frame3(targets.reshape(20, 10, 3)).shape == (20, 10, 3)
+
+
+def test_unreachable_targets_raise_with_distance_and_mask():
+    message = r"target \(20, 0\) is 20 from the base.*0 <= r <= 16"
+    with pytest.raises(rl.UnreachableError, match=message):
+        ARM.ik_frame3(20, 0, 0)
+    with pytest.raises(rl.UnreachableError, match=r"2 of 4 targets are unreachable") as info:
+        ARM.ik_frame3([1, 17, 3, 30], [0, 0, 0, 0], 0)
+    assert info.value.mask.tolist() == [False, True, False, True]
+    assert isinstance(info.value, ValueError)
+    arm = rl.planar_3r(3, 1, 1)
+    with pytest.raises(rl.UnreachableError, match="2 <= r <= 4"):
+        arm.ik_frame3(1, 0, 0)
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    ((np.nan, 0, 0), "finite"), ((0, 0, np.inf), "finite"),
+    ((np.zeros((3, 2)),), r"shape \(\.\.\., 3\)"),
+])
+def test_bad_targets(args, message):
+    with pytest.raises(ValueError, match=message):
+        ARM.ik_frame3(*args)
+    with pytest.raises(ValueError, match="branch must be"):
+        ARM.ik_frame3(1, 1, 0, branch=2)
+
+
+def test_ik_frame3_needs_a_planar_start():
+    with pytest.raises(ValueError, match="planar RRR chain"):
+        rl.puma560().ik_frame3(0.1, 0.1, 0)
+
+
+def test_rectangle_round_trip_both_branches():
+    """The report's Figure 5 rectangle, phi = 0: back to the rectangle to 1e-9 (issue 4)."""
+    t = np.linspace(0, 20, 2001)
+    xy = np.array([report.rectangle_ladder(ti) for ti in t])
+    np.testing.assert_allclose(tr.report_rectangle().positions(t), xy, atol=1e-12)
+    for branch in (1, -1):
+        q3 = ARM.ik_frame3(xy[:, 0], xy[:, 1], 0.0, branch)
+        gx, gy, gphi = frame3_pose(ARM, np.c_[q3, np.zeros((len(t), 2))])
+        assert np.abs(np.c_[gx, gy] - xy).max() < 1e-9
+        assert np.abs(ik.wrap(gphi)).max() < 1e-9
+
+
+@given(st.floats(-3, 3), st.floats(-3, 3), st.floats(-3, 3), st.floats(0, 5), st.floats(-3, 3),
+       st.sampled_from([1, -1]))
+def test_ik_tool_round_trip(t1, t2, t3, d4, t5, branch):
+    T = ARM.fk([t1, t2, t3, d4, t5])
+    psi = np.arctan2(T[1, 0], T[0, 0])
+    q = ARM.ik_tool(T[0, 3], T[1, 3], psi, [d4, t5], branch)
+    np.testing.assert_allclose(ARM.fk(q), T, atol=1e-9)
+    np.testing.assert_allclose(q[3:], [d4, t5])
+
+
+def test_ik_tool_unreachable_names_the_chosen_joints():
+    with pytest.raises(rl.UnreachableError, match="for the chosen d4, theta5"):
+        ARM.ik_tool(30, 0, 0, [0, 0])
+    with pytest.raises(ValueError, match=r"2 joints after frame 3 \(d4, theta5\)"):
+        ARM.ik_tool(1, 0, 0, [0, 0, 0])
+
+
+def test_dls_reaches_random_reachable_poses_within_limits():
+    rng = np.random.default_rng(7)
+    for _ in range(25):
+        q_true = rng.uniform([-3, -3, -3, 0, -3], [3, 3, 3, 5, 3])
+        target = ARM.fk(q_true)
+        result = rl.solve_ik(ARM, target, q0=[0.1, 0.5, 0.3, 2.5, 0.0], task="planar")
+        assert result.converged, result.message
+        np.testing.assert_allclose(ARM.fk(result.q), target, atol=1e-8)
+        assert 0 <= result.q[3] <= 5
+
+
+def test_dls_spatial_arm_and_failure_message():
+    puma = rl.puma560()
+    q_true = np.array([0.3, -0.6, 0.4, 0.8, 0.9, -0.5])
+    result = rl.solve_ik(puma, puma.fk(q_true), q0=q_true + 0.2)
+    assert result and np.allclose(puma.fk(result.q), puma.fk(q_true), atol=1e-8)
+    far = rl.solve_ik(ARM, (40, 0, 0), task="planar", max_iter=50)
+    assert not far.converged and "did not converge" in far.message and "out of reach" in far.message
+    assert far.error > 40 - 27.08  # no posture is closer than the arm's full reach
+    with pytest.raises(ValueError, match="task must be one of"):
+        rl.solve_ik(ARM, np.eye(4), task="xy")
+
+
+def test_half_angle_roots_solve_the_equation():
+    a, b, c, _theta = sp.symbols("a b c theta", real=True)
+    solution = rl.half_angle_roots(a, b, c)
+    assert sp.expand(solution.discriminant - (a**2 + b**2 - c**2)) == 0
+    values = {a: 3, b: -2, c: 1}
+    for root in solution.theta_roots:
+        th = float(root.subs(values))
+        assert abs(3 * np.cos(th) - 2 * np.sin(th) - 1) < 1e-12
+
+
+def test_symbolic_closed_form_equals_numeric():
+    """theta2 = atan2(+-sqrt(1 - k^2), k) with k from the law of cosines, evaluated by sympy."""
+    x, y = sp.symbols("x y", real=True)
+    k = (x**2 + y**2 - 128) / 128
+    for branch in (1, -1):
+        theta2 = sp.atan2(branch * sp.sqrt(1 - k**2), k)
+        theta1 = sp.atan2(y, x) - sp.atan2(8 * sp.sin(theta2), 8 + 8 * sp.cos(theta2))
+        for px, py in [(3, 4), (-5, 9), (10, -2)]:
+            q = ARM.ik_frame3(px, py, 0, branch)
+            assert float(theta2.subs({x: px, y: py})) == pytest.approx(q[1], abs=1e-12)
+            theta1_value = float(ik.wrap(float(theta1.subs({x: px, y: py}))))
+            assert theta1_value == pytest.approx(q[0], abs=1e-12)
+
+
+def test_self_collisions():
+    assert rl.self_collisions(ARM, [0, np.pi / 2, 0, 5, 0]) == []
+    assert ("1-2", "5-tool") in rl.self_collisions(ARM, [0, 0, 0, 0, 0])
