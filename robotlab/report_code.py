@@ -50,7 +50,11 @@ def rectangle_ladder(t: float) -> list[float]:
 def matlab_ik(x, y, fi, L1=8.0, L2=8.0):  # noqa: N803
     """The report's th1, th2, th3 lines (section 3.3), as written, in complex arithmetic
     (MATLAB's sqrt of a negative number is complex, and so is everything after it)."""
-    x, y = np.asarray(x, dtype=complex), np.asarray(y, dtype=complex)
+    with np.errstate(divide="ignore", invalid="ignore"):  # MATLAB returns Inf/NaN silently too
+        return _matlab_ik(np.asarray(x, dtype=complex), np.asarray(y, dtype=complex), fi, L1, L2)
+
+
+def _matlab_ik(x, y, fi, L1, L2):  # noqa: N803
     sqrt, atan, cos, sin = np.sqrt, np.arctan, np.cos, np.sin
     c = (x**2 + y**2 - L2**2 + L1**2) / (2 * L1)
     th1 = 2 * atan((y + sqrt(y**2 - x**2 - c**2)) / (x + c))
