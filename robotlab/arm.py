@@ -18,7 +18,7 @@ from functools import cached_property
 import numpy as np
 import sympy as sp
 
-from . import ik
+from . import ik, statics
 from .codegen import Kernel
 from .dh import DHTable
 from .errors import UnreachableError
@@ -203,6 +203,31 @@ class SerialArm:
                                    f"{', '.join(map(str, self.variables[3:]))}: {exc}",
                                    exc.mask, exc.distance) from None
         return np.concatenate([first, rest], axis=-1)
+
+
+    # --- statics -------------------------------------------------------------------------------
+    def joint_loads(self, q, force, moment=(0, 0, 0), frame: str = "tool") -> np.ndarray:
+        """Drive torques/forces (length n, or (N, n)) that hold the arm at rest while the tool
+        point exerts the wrench (force, moment) **on its environment** (Craig's convention,
+        the report's f6, n6). ``frame="tool"``: components in the tool frame (orientation of
+        the tool, origin at the tool point, the report's frame 6); ``"base"``: in the base
+        frame. For a load acting *on* the tool (a weight it carries), pass the negative.
+        Equal to J(q)^T [f; n] with both in the base frame.
+        """
+        return statics.numeric_loads(self, q, force, moment, frame).joints
+
+    def static_loads(self, q, force=(0, 0, 0), moment=(0, 0, 0), frame: str = "tool",
+                     masses: statics.LinkMasses | None = None,
+                     gravity=(0, 0, -9.81)) -> statics.StaticLoads:
+        """Every frame's force and moment and every drive's load; optionally with link weights
+        (``masses``) under ``gravity`` (a base-frame vector; the report has no gravity)."""
+        return statics.numeric_loads(self, q, force, moment, frame, masses, gravity)
+
+    def statics_symbolic(self, force=None, moment=None) -> statics.StaticLoads:
+        """The recursion in symbols; default wrench f6 = (f6x, f6y, f6z), n6 = 0, tool frame."""
+        if self.dh.convention != "modified":
+            raise ValueError("the statics recursion is written for modified DH tables")
+        return statics.symbolic_loads(self, force, moment)
 
 
 def geometric_jacobian(axis_frames: Sequence[sp.Matrix], tool: sp.Matrix,

@@ -22,7 +22,7 @@ import sympy as sp
 
 from .errors import UnreachableError
 
-BOUNDARY_TOL = 1e-9  # |cos theta2| may exceed 1 by this much (rounding at the boundary)
+BOUNDARY_TOL = 1e-12  # relative slack at the annulus' edges, for rounding in the target
 
 
 def wrap(angle):
@@ -36,7 +36,7 @@ def wrap(angle):
     return np.where(out == -np.pi, np.pi, out)
 
 
-def annulus_message(distance, inner: float, outer: float, what: str = "frame 3") -> str:
+def annulus_message(inner: float, outer: float, what: str = "frame 3") -> str:
     return (f"{what} reaches distances {inner:g} <= r <= {outer:g} from the base "
             f"(|L1 - L2| <= r <= L1 + L2)")
 
@@ -44,37 +44,39 @@ def annulus_message(distance, inner: float, outer: float, what: str = "frame 3")
 def planar_2r_angles(x, y, L1: float, L2: float, branch: int = 1):  # noqa: N803
     """theta1, theta2 that put the end of a planar 2R chain (links L1, L2) at (x, y).
 
-    cos theta2 = (x^2 + y^2 - L1^2 - L2^2) / (2 L1 L2) (law of cosines), theta2 =
-    atan2(branch * sqrt(1 - cos^2), cos), theta1 = atan2(y, x) - atan2(L2 sin theta2,
-    L1 + L2 cos theta2). At the outer and inner boundaries both branches coincide; at the
-    origin (only reachable when L1 = L2) theta1 is arbitrary and 0 is returned.
-    Raises :class:`UnreachableError` naming the unreachable samples.
+    By the law of cosines, in its numerically stable half-angle form:
+    tan(theta2 / 2) = sqrt(((L1 + L2)^2 - r^2) / (r^2 - (L1 - L2)^2)), the sign of theta2
+    being ``branch``; then theta1 = atan2(y, x) - atan2(L2 sin theta2, L1 + L2 cos theta2).
+    (The textbook form theta2 = atan2(+-sqrt(1 - k^2), k) loses all accuracy near the folded
+    boundary, where k is within rounding of -1.) At the outer and inner boundaries both
+    branches coincide; at the origin (reachable only when L1 = L2) theta1 is arbitrary and 0 is
+    returned. Raises :class:`UnreachableError` naming the unreachable samples.
     """
     if branch not in (1, -1):
         raise ValueError(f"branch must be +1 or -1 (the sign of theta2), got {branch!r}")
     x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
     if not (np.isfinite(x).all() and np.isfinite(y).all()):
         raise ValueError("IK targets must be finite numbers (got NaN or inf)")
-    r2 = x**2 + y**2
-    c2 = (r2 - L1**2 - L2**2) / (2 * L1 * L2)
-    bad = np.abs(c2) > 1 + BOUNDARY_TOL
+    r = np.hypot(x, y)
+    outer, inner = L1 + L2, abs(L1 - L2)
+    slack = BOUNDARY_TOL * outer
+    bad = (r > outer + slack) | (r < inner - slack)
     if bad.any():
-        inner, outer = abs(L1 - L2), L1 + L2
-        r = np.sqrt(r2)
         if x.ndim == 0:
             message = (f"target ({float(x):g}, {float(y):g}) is {float(r):.6g} from the base; "
-                       + annulus_message(r, inner, outer))
+                       + annulus_message(inner, outer))
         else:
             first = tuple(int(i) for i in np.argwhere(bad)[0])
             message = (f"{int(bad.sum())} of {bad.size} targets are unreachable (first at index "
                        f"{first}: {float(r[first]):.6g} from the base); "
-                       + annulus_message(r, inner, outer) + "; see .mask")
+                       + annulus_message(inner, outer) + "; see .mask")
         raise UnreachableError(message, mask=bad, distance=np.where(bad, r, np.nan))
-    c2 = np.clip(c2, -1.0, 1.0)
-    s2 = branch * np.sqrt(1.0 - c2**2)
-    theta2 = np.arctan2(s2, c2)
-    theta2 = np.where(c2 == -1.0, np.pi, theta2) + 0.0  # folded: +pi for both branches; no -0
-    theta1 = np.arctan2(y, x) - np.arctan2(L2 * s2, L1 + L2 * c2)
+    to_outer = np.clip((outer - r) * (outer + r), 0.0, None)
+    to_inner = np.clip((r - inner) * (r + inner), 0.0, None)
+    theta2 = branch * 2 * np.arctan2(np.sqrt(to_outer), np.sqrt(to_inner))
+    theta2 = np.where(to_inner == 0, np.pi, theta2) + 0.0  # folded: +pi for both branches
+    theta1 = np.arctan2(y, x) - np.arctan2(L2 * np.sin(theta2), L1 + L2 * np.cos(theta2))
+    theta1 = np.where(r == 0, 0.0, theta1)
     return wrap(theta1), theta2
 
 

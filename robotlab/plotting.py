@@ -122,13 +122,24 @@ def set_limits(ax, extent: float, margin: float = 1.1) -> None:
 
 def plot_joints(arm: SerialArm, t, Q, axes=None, **line):  # noqa: N803
     """One subplot per joint against time, in degrees or length units (the report's Figure 2)."""
-    values = joint_display_values(arm, Q)
+    labels = [joint_label(arm, i) for i in range(arm.n)]
+    return _stacked(t, joint_display_values(arm, Q), labels, axes, **line)
+
+
+def plot_joint_loads(arm: SerialArm, t, loads, axes=None, **line):
+    """Drive loads against time: l_i in N·m for revolute joints, N for prismatic ones."""
+    labels = [f"l{i + 1} [N·m]" if kind == "R" else f"l{i + 1} [N]"
+              for i, kind in enumerate(arm.dh.kinds)]
+    return _stacked(t, np.asarray(loads, dtype=float), labels, axes, **line)
+
+
+def _stacked(t, columns: np.ndarray, labels: Sequence[str], axes=None, **line):
     if axes is None:
-        _, axes = plt.subplots(arm.n, 1, figsize=(8, 1.7 * arm.n), sharex=True,
-                                 layout="constrained")
+        _, axes = plt.subplots(len(labels), 1, figsize=(8, 1.7 * len(labels)), sharex=True,
+                               layout="constrained")
     for i, ax in enumerate(axes):
-        ax.plot(t, values[:, i], **line)
-        ax.set_ylabel(joint_label(arm, i))
+        ax.plot(t, columns[:, i], **line)
+        ax.set_ylabel(labels[i])
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel("t [s]")
     return axes[0].figure

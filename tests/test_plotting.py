@@ -63,3 +63,13 @@ def test_panels_and_workspace():
     ax = pl.plot_workspace(arm, low, high, samples=500)
     points = ax.collections[0].get_offsets()
     assert len(points) == 500 and np.linalg.norm(points, axis=1).max() <= 16 + 5 + 5 + 4
+
+
+def test_joint_load_plot_keeps_values_and_names_units():
+    arm = rl.report_arm()
+    t = np.array([0.0, 1.0])
+    loads = np.array([[1.0, 2.0, 3.0, 4.0, 5.0], [0.5, 0.5, 0.5, 0.5, 0.5]])
+    fig = pl.plot_joint_loads(arm, t, loads)
+    assert [ax.get_ylabel() for ax in fig.axes] == ["l1 [N·m]", "l2 [N·m]", "l3 [N·m]", "l4 [N]",
+                                                    "l5 [N·m]"]
+    np.testing.assert_allclose(fig.axes[4].lines[0].get_ydata(), [5.0, 0.5])  # no deg scaling

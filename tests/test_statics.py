@@ -1,0 +1,124 @@
+"""Statics: the recursion against J^T F, symbolic against numeric, a case checked by hand,
+gravity against the gradient of the potential energy."""
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given
+from hypothesis import strategies as st
+from strategies import joint_values
+
+import robotlab as rl
+from robotlab.statics import LinkMasses
+
+ARMS = [rl.report_arm(), rl.scara(), rl.puma560(), rl.planar_3r(2, 1, 0.5)]
+vectors = st.tuples(*[st.floats(-10, 10, allow_nan=False)] * 3).map(np.array)
+
+
+def jt_f(arm, q, force, moment, frame):
+    """Second method: tau = J^T [f; n], the wrench rotated into the base frame if needed."""
+    R = arm.fk(q)[:3, :3] if frame == "tool" else np.eye(3)
+    return arm.jacobian(q).T @ np.r_[R @ force, R @ moment]
+
+
+@pytest.mark.parametrize("arm", ARMS, ids=lambda a: a.name)
+@pytest.mark.parametrize("frame", ["tool", "base"])
+def test_recursion_equals_jacobian_transpose(arm, frame):
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        q = rng.uniform(-2, 2, arm.n)
+        force, moment = rng.normal(size=3), rng.normal(size=3)
+        np.testing.assert_allclose(arm.joint_loads(q, force, moment, frame),
+                                   jt_f(arm, q, force, moment, frame), atol=1e-9)
+
+
+@given(joint_values("RRRPR"), vectors, vectors)
+def test_report_arm_recursion_equals_jt_f_property(q, force, moment):
+    arm = rl.report_arm()
+    np.testing.assert_allclose(arm.joint_loads(q, force, moment),
+                               jt_f(arm, q, force, moment, "tool"), atol=1e-8)
+
+
+def test_batched_loads():
+    arm = rl.report_arm()
+    Q = np.random.default_rng(1).uniform(-2, 2, size=(30, 5))
+    batch = arm.joint_loads(Q, [1.0, -2.0, 0.5])
+    assert batch.shape == (30, 5)
+    np.testing.assert_allclose(batch, [arm.joint_loads(q, [1.0, -2.0, 0.5]) for q in Q], atol=1e-12)
+
+
+def test_hand_checked_zero_posture_unit_force():
+    """q = 0, unit force along y of the tool frame (= -y0: the tool frame is turned 180 deg).
+
+    Worked by hand: joint axes are vertical; the force -y0 at the tool point (7, 0) gives
+    tau_i = (x_tool - x_i) * (-1) for the revolute joints at x = 0, 8, 16, 11: -7, 1, 9, 4;
+    the slide's axis z4 = -y3 = -y0, so its load is +1.
+    """
+    loads = rl.report_arm().static_loads([0, 0, 0, 0, 0], force=[0, 1, 0])
+    np.testing.assert_allclose(loads.joints, [-7, 1, 9, 1, 4], atol=1e-12)
+    # The structure: at frame 5 the moment about x5 and y5 is zero, f5 = f6 (same orientation).
+    np.testing.assert_allclose(loads.forces[4], [0, 1, 0], atol=1e-12)
+    np.testing.assert_allclose(loads.moments[4], [0, 0, 4], atol=1e-12)
+
+
+def test_symbolic_equals_numeric_and_report_formulas_where_right():
+    arm = rl.report_arm()
+    symbolic = arm.statics_symbolic()
+    *_, d4, t5 = arm.variables
+    f6x, f6y, f6z = sp.symbols("f6x f6y f6z", real=True)
+    # The report's l5 = L5 f6y and l4 = s5 f6x + c5 f6y are right:
+    assert sp.expand(symbolic.joints[4] - 4 * f6y) == 0
+    assert sp.expand(symbolic.joints[3] - (sp.sin(t5) * f6x + sp.cos(t5) * f6y)) == 0
+    # l3 = L5 f6y + L4 (s5 f6x + c5 f6y) - d4 (c5 f6x - s5 f6y), by hand from the recursion:
+    hand_l3 = 4 * f6y + 5 * (sp.sin(t5) * f6x + sp.cos(t5) * f6y) - d4 * (sp.cos(t5) * f6x
+                                                                        - sp.sin(t5) * f6y)
+    assert sp.expand(symbolic.joints[2] - hand_l3) == 0
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q, force = rng.uniform(-2, 2, 5), rng.normal(size=3)
+        values = {**dict(zip(arm.variables, q, strict=True)),
+                  **dict(zip((f6x, f6y, f6z), force, strict=True))}
+        np.testing.assert_allclose(np.array(symbolic.joints.subs(values), dtype=float).ravel(),
+                                   arm.joint_loads(q, force), atol=1e-10)
+        numeric = arm.static_loads(q, force)
+        for i in range(5):
+            expected = np.array(symbolic.forces[i].subs(values), dtype=float).ravel()
+            np.testing.assert_allclose(expected, numeric.forces[i], atol=1e-10)
+
+
+def test_gravity_is_the_gradient_of_potential_energy():
+    """Holding torques against gravity = dV/dq, V = -sum m_i g . p_ci (finite differences)."""
+    arm = rl.report_arm()
+    masses = LinkMasses([4.0, 3.0, 2.0, 1.0, 0.5],
+                        [[0, 0, 0], [4, 0, 0], [4, 0.3, 0], [0, 0, 0.5], [2, 0, 0]])
+    g = np.array([0, -9.81, 0])  # the arm's plane stood up vertically
+
+    def potential(q):
+        frames = arm.frames(q)
+        return -sum(m * g @ (F[:3, :3] @ c + F[:3, 3])
+                    for m, c, F in zip(masses.masses, masses.centres, frames[1:-1], strict=True))
+
+    q = np.array([0.3, -0.5, 0.9, 2.0, 0.4])
+    h = 1e-6
+    gradient = [(potential(q + h * e) - potential(q - h * e)) / (2 * h) for e in np.eye(5)]
+    loads = arm.static_loads(q, masses=masses, gravity=g)
+    np.testing.assert_allclose(loads.joints, gradient, atol=1e-6)
+    horizontal = arm.static_loads(q, masses=masses)  # default gravity -z0: the plane is level
+    np.testing.assert_allclose(horizontal.joints, 0, atol=1e-12)
+    assert np.abs(horizontal.forces[:, 2]).max() > 0  # the structure carries the weight
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    (dict(force=[1, 2]), r"force must have 3 components"),
+    (dict(force=[1, 2, 3], moment=[0, 0]), r"moment must have 3 components"),
+    (dict(force=[np.nan, 0, 0]), "force must be finite"),
+    (dict(force=[1, 0, 0], frame="world"), "frame must be 'tool' or 'base'"),
+])
+def test_bad_wrench(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        rl.report_arm().joint_loads([0] * 5, **kwargs)
+
+
+def test_bad_masses():
+    with pytest.raises(ValueError, match="5 masses and 5 centres"):
+        rl.report_arm().static_loads([0] * 5, masses=LinkMasses([1, 2], [[0, 0, 0]] * 2))
