@@ -42,8 +42,8 @@ class ArmDrawing:
     x (red) and y (green) axes."""
 
     def __init__(self, arm: SerialArm, q, ax=None, *, show_frames: bool = False,
-                 color: str = LINK_COLOR, alpha: float = 1.0, label: str | None = None,
-                 frame_scale: float | None = None):
+                 label_frames: bool = True, color: str = LINK_COLOR, alpha: float = 1.0,
+                 label: str | None = None, frame_scale: float | None = None):
         self.arm = arm
         self.ax = ax if ax is not None else plt.subplots(figsize=(6, 6), layout="constrained")[1]
         kinds = arm.dh.kinds
@@ -63,9 +63,10 @@ class ArmDrawing:
                 x_axis = self.ax.plot([], [], "-", color="#d62728", lw=1.2, alpha=alpha, zorder=4)
                 y_axis = self.ax.plot([], [], "-", color="#2ca02c", lw=1.2, alpha=alpha, zorder=4)
                 self.frame_axes.append((x_axis[0], y_axis[0]))
-                self.frame_labels.append(self.ax.annotate(
-                    "", (0, 0), xytext=(4, -12), textcoords="offset points", fontsize=8,
-                    color="0.25", alpha=alpha))
+                if label_frames:
+                    self.frame_labels.append(self.ax.annotate(
+                        "", (0, 0), xytext=(4, -12), textcoords="offset points", fontsize=8,
+                        color="0.25", alpha=alpha))
         self.ax.set_aspect("equal", adjustable="datalim")
         self.ax.set_xlabel(f"X0 [{LENGTH_UNIT}]")
         self.ax.set_ylabel(f"Y0 [{LENGTH_UNIT}]")

@@ -1,0 +1,98 @@
+"""Widget logic without a browser: set a control, check the figure's artists and the numbers."""
+
+import base64
+
+import numpy as np
+import pytest
+
+import robotlab as rl
+from robotlab import trajectory as tr
+from robotlab import widgets as w
+
+
+def test_teach_moves_the_drawn_arm_and_the_readout():
+    arm = rl.report_arm()
+    view = w.teach(arm)
+    links = view.drawing.links
+    for slider, value in zip(view.sliders, [30, -45, 20, 2.5, 60], strict=True):
+        slider.value = value
+    q = np.array([np.radians(30), np.radians(-45), np.radians(20), 2.5, np.radians(60)])
+    np.testing.assert_allclose(view.q, q)
+    T = arm.fk(q)
+    np.testing.assert_allclose(view.tool_xy(), T[:2, 3], atol=1e-12)
+    assert view.drawing.links is links  # moved in place, not redrawn from scratch
+    np.testing.assert_allclose(links.get_xydata(), arm.frames(q)[:, :2, 3], atol=1e-12)
+    assert f"<span class='tool-x'>{T[0, 3]:.4f}</span>" in view.readout.value
+    assert f"{T[0, 0] + 0.0:.4f}" in view.readout.value
+    assert view.summary().endswith(f"tool at ({T[0, 3]:.4f}, {T[1, 3]:.4f}, 0.0000)")
+
+
+def test_teach_slider_ranges_follow_joint_limits():
+    view = w.teach(rl.report_arm())
+    assert (view.sliders[3].min, view.sliders[3].max) == (0.0, 5.0)  # the slide's stroke
+    assert (view.sliders[0].min, view.sliders[0].max) == (-180.0, 180.0)
+    assert view.sliders[0].description == "θ1 [°]" and view.sliders[3].description == "d4 [m]"
+
+
+def test_display_data_has_a_static_picture_and_a_summary():
+    view = w.teach(rl.report_arm())
+    bundle = view._repr_mimebundle_()
+    assert base64.b64decode(bundle["image/png"]).startswith(b"\x89PNG")
+    assert "application/vnd.jupyter.widget-view+json" in bundle
+    assert bundle["text/plain"].startswith("teach(report arm (RRR-P-R)): θ1 = 0°")
+
+
+@pytest.mark.parametrize("arm", [rl.puma560(), rl.scara(), rl.planar_2r()], ids=lambda a: a.name)
+def test_teach_works_for_other_arms(arm):
+    view = w.teach(arm)
+    view.sliders[0].value = 40
+    q = np.zeros(arm.n)
+    q[0] = np.radians(40)
+    np.testing.assert_allclose(view.tool_xy(), arm.fk(q)[:2, 3], atol=1e-12)
+
+
+def test_ik_explorer_draws_both_branches_on_the_target():
+    arm = rl.report_arm()
+    explorer = w.ik_explorer(arm, target=(5.0, 9.0, np.radians(30)))
+    assert len(explorer.current) == 2
+    for drawing, q in zip(explorer.drawings, explorer.current, strict=True):
+        frame3 = arm.frames(q)[3]
+        np.testing.assert_allclose(frame3[:2, 3], [5, 9], atol=1e-9)
+        np.testing.assert_allclose(drawing.links.get_xydata()[3], [5, 9], atol=1e-9)
+    assert not np.allclose(explorer.current[0], explorer.current[1])  # two distinct branches
+    explorer.sliders[0].value = 20.0  # (20, 9) is 21.9 from the base: out of reach
+    assert explorer.message.startswith("target (20, 9) is 21.9")
+    assert "ik-unreachable" in explorer.readout.value
+    assert not any(a.get_visible() for d in explorer.drawings for a in d.artists())
+    assert explorer.summary().endswith("unreachable")
+
+
+def test_ik_explorer_falls_back_to_dls_for_other_arms():
+    arm = rl.planar_2r(1, 1)
+    explorer = w.ik_explorer(arm, target=(1.0, 1.0, 0.0))
+    (q,) = explorer.current
+    np.testing.assert_allclose(arm.fk(q)[:2, 3], [1, 1], atol=1e-8)
+
+
+def test_statics_explorer_bars_equal_the_loads():
+    arm = rl.report_arm()
+    q = [0.3, 0.5, -0.4, 2.0, 0.7]
+    explorer = w.statics_explorer(arm, q, force=(3.0, -2.0, 0.0))
+    expected = arm.joint_loads(q, [3, -2, 0], frame="base")
+    np.testing.assert_allclose([bar.get_height() for bar in explorer.bars], expected, atol=1e-12)
+    explorer.frame.value = "tool"
+    np.testing.assert_allclose(explorer.loads, arm.joint_loads(q, [3, -2, 0], frame="tool"))
+    assert f"l1 = {explorer.loads[0]:.3f}" in explorer.readout.value
+
+
+def test_player_follows_the_trajectory():
+    arm = rl.report_arm()
+    t = tr.report_times()
+    Q = tr.report_program().positions(t)
+    play = w.player(arm, t, Q)
+    play.slider.value = 1000  # t = 10 s
+    np.testing.assert_allclose(play.drawing.tool.get_xydata()[0], [13, -1], atol=1e-12)
+    assert play.title.get_text() == "t = 10.00 s"
+    assert len(play.trace.get_xdata()) == 1001
+    with pytest.raises(ValueError, match="t has 3 samples but Q has 2"):
+        w.player(arm, [0, 1, 2], Q[:2])
