@@ -98,7 +98,7 @@ def _joint_slider(arm: SerialArm, i: int, value: float, reach: float) -> widgets
         return widgets.FloatSlider(value=np.degrees(value), min=low, max=high, step=1.0,
                                    description=f"{name} [°]", readout_format=".0f",
                                    continuous_update=True)
-    low, high = joint.limits if joint.limits else (-reach, reach)
+    low, high = joint.limits if joint.limits else (-np.ceil(reach), np.ceil(reach))
     return widgets.FloatSlider(value=value, min=low, max=high, step=0.05,
                                description=f"{name} [{plotting.LENGTH_UNIT}]",
                                readout_format=".2f", continuous_update=True)
@@ -213,7 +213,7 @@ class IKExplorer(Explorer):
         ax.set_title(f"IK: {arm.name}")
         self.view.moving([a for d in self.drawings for a in d.artists()] + [self.marker])
         x, y, phi = target
-        limit = extent * 1.05
+        limit = float(np.ceil(extent * 1.05))  # a whole number, so 0.1 steps land on round values
         self.sliders = [
             widgets.FloatSlider(value=x, min=-limit, max=limit, step=0.1, description="x [m]"),
             widgets.FloatSlider(value=y, min=-limit, max=limit, step=0.1, description="y [m]"),
