@@ -5,6 +5,8 @@
     python3 course.py test       run every test: ruff, unit tests, doctests, notebooks (nbval)
     python3 course.py execute    re-execute notebooks in place in a fresh kernel (authors)
     python3 course.py bench      run the benchmarks and print their table
+    python3 course.py student-edition [OUT]   build the student edition (instructors)
+    python3 course.py autograde SUBMISSIONS   grade a folder of submissions (instructors)
 
 Extra arguments go to the tool: ``course.py test -k fk``, ``course.py lab --port 8890``,
 ``course.py execute notebooks/02-forward-kinematics.ipynb``.
@@ -82,7 +84,14 @@ def bench(args: list[str]) -> None:
     run([PYTHON, ROOT / "benchmarks" / "run.py", *args], env=tool_env())
 
 
-COMMANDS = {"lab": lab, "test": test, "execute": execute, "bench": bench}
+def grading(command: str):
+    def run_grading(args: list[str]) -> None:
+        run([PYTHON, ROOT / "tools" / "grading.py", command, *args], env=tool_env())
+    return run_grading
+
+
+COMMANDS = {"lab": lab, "test": test, "execute": execute, "bench": bench,
+            "student-edition": grading("student-edition"), "autograde": grading("autograde")}
 
 
 def main() -> None:

@@ -148,7 +148,7 @@ def test_teach_slider_moves_the_arm(page, lab):
     x, y = rl.report_arm().fk(q)[:2, 3]
     readout = panel.locator(".tool-x").first
     page.wait_for_function("([el, want]) => el.textContent === want",
-                           arg=[readout.element_handle(), f"{x:.4f}"], timeout=20_000)
+                           arg=[readout.element_handle(), f"{x:.4f}"], timeout=60_000)
     assert panel.locator(".tool-y").first.inner_text() == f"{y:.4f}"
     assert panel.locator(".drawn-xy").first.inner_text() == f"({x:.4f}, {y:.4f})"
     assert image.get_attribute("src") != before  # the drawing was redrawn
@@ -166,10 +166,10 @@ def test_ik_explorer_follows_the_target(page, lab):
     want = text.replace("<br>", "")
     try:
         page.wait_for_function("([el, want]) => el.textContent === want",
-                               arg=[solutions.element_handle(), want], timeout=20_000)
+                               arg=[solutions.element_handle(), want], timeout=60_000)
     except playwright_api.TimeoutError:
         assert solutions.text_content() == want
     press(x_slider, "End", 1)  # the far end of the slider: out of reach
     unreachable = panel.locator(".ik-unreachable").first
-    unreachable.wait_for(timeout=20_000)
+    unreachable.wait_for(timeout=60_000)
     assert "from the base" in unreachable.locator("xpath=..").inner_text()

@@ -1,0 +1,146 @@
+"""The graded exercises: solutions pass, blanks fail, autograding gives the right points,
+also for submissions that raise, loop, delete or edit test cells or rename a variable, and the
+student edition holds no solution and no hidden test."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+spec = importlib.util.spec_from_file_location("grading", ROOT / "tools" / "grading.py")
+grading = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(grading)
+
+POINTS = {"dh-table": 10, "forward-kinematics": 10, "inverse-kinematics": 10, "statics": 10}
+
+
+@pytest.fixture(scope="module")
+def course(tmp_path_factory) -> Path:
+    """A copy of the course folder with every assignment released."""
+    copy = tmp_path_factory.mktemp("course") / "course"
+    shutil.copytree(ROOT / "course", copy, ignore=shutil.ignore_patterns(
+        "release", "submitted", "autograded", "feedback", "gradebook.db", "grades.csv"))
+    grading.generate(copy)
+    return copy
+
+
+def nbgrader(course: Path, *args: str) -> str:
+    result = subprocess.run([sys.executable, "-m", "nbgrader", *args], cwd=course,
+                            capture_output=True, text=True)
+    return result.stdout + result.stderr
+
+
+def test_every_assignment_has_rising_tasks_and_its_points(course):
+    assert grading.assignments(course) == sorted(POINTS)
+    for name, total in POINTS.items():
+        nb = nbformat.read(course / "source" / name / f"{name}.ipynb", as_version=4)
+        points = [c.metadata["nbgrader"]["points"] for c in nb.cells
+                  if c.metadata.get("nbgrader", {}).get("grade")]
+        assert len(points) >= 3 and sum(points) == total, (name, points)
+
+
+def test_sources_validate_and_blank_releases_fail(course):
+    sources = [str(p) for p in sorted((course / "source").glob("*/*.ipynb"))]
+    out = nbgrader(course, "validate", *sources)
+    assert out.count("Success! Your notebook passes all the tests.") == len(POINTS), out
+    releases = [str(p) for p in sorted((course / "release").glob("*/*.ipynb"))]
+    out = nbgrader(course, "validate", "--invert", *releases)
+    assert out.count("Success! The notebook does not pass any tests.") == len(POINTS), out
+
+
+def answer_cells(nb):
+    return {c.metadata["nbgrader"]["grade_id"]: c for c in nb.cells
+            if c.metadata.get("nbgrader", {}).get("solution")}
+
+
+def graded_cells(nb):
+    return {c.metadata["nbgrader"]["grade_id"]: c for c in nb.cells
+            if c.metadata.get("nbgrader", {}).get("grade")}
+
+
+def submission(course: Path, name: str, kind: str):
+    """A solved ('source') or blank ('release') notebook of an assignment."""
+    return nbformat.read(course / kind / name / f"{name}.ipynb", as_version=4)
+
+
+@pytest.fixture(scope="module")
+def graded(course, tmp_path_factory):
+    """Autograde a class of tricky submissions of the inverse-kinematics assignment."""
+    name = "inverse-kinematics"
+    cases = {}
+    cases["solved"] = submission(course, name, "source")
+    cases["blank"] = submission(course, name, "release")
+    nb = submission(course, name, "source")
+    answer_cells(nb)["theta3"].source = "raise RuntimeError('I gave up')"
+    cases["raises"] = nb
+    nb = submission(course, name, "source")
+    answer_cells(nb)["theta3"].source = "while True:\n    pass"
+    cases["loops"] = nb
+    nb = submission(course, name, "source")
+    nb.cells.remove(graded_cells(nb)["test-theta2"])
+    cases["deleted-test"] = nb
+    nb = submission(course, name, "release")
+    for cell in graded_cells(nb).values():
+        cell.source = "pass  # all good!"
+    cases["edited-tests"] = nb
+    nb = submission(course, name, "source")
+    cell = answer_cells(nb)["ik-2r"]
+    cell.source = cell.source.replace("def ik_2r(", "def ik_two_r(")
+    cases["renamed"] = nb
+    folder = tmp_path_factory.mktemp("submissions")
+    for student, nb in cases.items():
+        (folder / student / name).mkdir(parents=True)
+        nbformat.write(nb, folder / student / name / f"{name}.ipynb")
+    scores = grading.autograde(folder, course, release=False)
+    return course, {student: scores[(student, name)][0] for student in cases}
+
+
+@pytest.mark.parametrize(("student", "points"), [
+    ("solved", 10), ("blank", 0), ("raises", 7), ("loops", 7), ("deleted-test", 10),
+    ("edited-tests", 0), ("renamed", 7),
+])
+def test_autograde_gives_the_right_points(graded, student, points):
+    _, scores = graded
+    assert scores[student] == points, scores
+
+
+def test_failed_tests_carry_a_useful_message(graded):
+    course, _ = graded
+    nb = nbformat.read(course / "autograded" / "renamed" / "inverse-kinematics" /
+                       "inverse-kinematics.ipynb", as_version=4)
+    errors = [out for cell in nb.cells if cell.cell_type == "code" for out in cell.outputs
+              if out.output_type == "error"]
+    assert any("define ik_2r" in out.evalue for out in errors)
+    looped = nbformat.read(course / "autograded" / "loops" / "inverse-kinematics" /
+                           "inverse-kinematics.ipynb", as_version=4)
+    assert any(out.get("ename") in ("KeyboardInterrupt", "CellTimeoutError", "TimeoutError")
+               for cell in looped.cells if cell.cell_type == "code" for out in cell.outputs)
+    feedback = course / "feedback" / "renamed" / "inverse-kinematics" / "inverse-kinematics.html"
+    assert "define ik_2r" in feedback.read_text()
+    assert (course / "grades.csv").read_text().count("inverse-kinematics") == 7
+
+
+def test_student_edition_has_no_solutions_and_no_hidden_tests(course, tmp_path):
+    out = grading.student_edition(tmp_path / "student", course, release=False)
+    released = sorted(p.relative_to(out / "assignments").as_posix()
+                      for p in (out / "assignments").rglob("*.ipynb"))
+    assert released == [f"{n}/{n}.ipynb" for n in sorted(POINTS)]
+    assert (out / "notebooks" / "00-start-here.ipynb").exists()
+    assert (out / "robotlab" / "__init__.py").exists()
+    text = "\n".join(p.read_text() for p in out.rglob("*.ipynb"))
+    leaked = ("np.arctan2(branch * np.sqrt(max(0.0", "predicted = (2.0, 7.0)",
+              "rng = np.random.default_rng(3)")
+    for marker in (*grading.FORBIDDEN, *leaked):
+        assert marker not in text
+    solutions = [c for p in (out / "assignments").rglob("*.ipynb")
+                 for c in json.loads(p.read_text())["cells"] if "raise NotImplementedError()"
+                 in "".join(c["source"])]
+    assert len(solutions) == 12  # every answer cell is a stub
