@@ -1,10 +1,11 @@
-"""Benchmarks of robotlab against the simple numpy way.
+"""Benchmarks of robotlab against the simple numpy way and, where installed, Robotics Toolbox.
 
-    python3 course.py bench [--repeat N] [--json PATH]
+    python3 course.py bench [--repeat N] [--json PATH] [--no-notebooks]
 
 Each figure is the median over ``repeat`` timed runs in this process (a run of a fast case
 loops enough times to last about a millisecond). The table is printed and saved as JSON
-(default ``benchmarks/results/latest.json``).
+(default ``benchmarks/results/latest.json``). The peer, Robotics Toolbox for Python, is
+installed by ``pip install -r benchmarks/requirements.txt``; without it its column is empty.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import argparse
 import json
 import platform
 import statistics
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -21,10 +23,12 @@ import numpy as np
 import sympy as sp
 
 import robotlab as rl
+from robotlab import trajectory as tr
+from robotlab import widgets
 from robotlab.report_code import ma_trans
 
+ROOT = Path(__file__).resolve().parent.parent
 RESULTS = Path(__file__).resolve().parent / "results" / "latest.json"
-SAMPLES = 2501  # the report's t = 0:0.01:25
 
 
 def numpy_loop_fk(Q):  # noqa: N803
@@ -35,6 +39,17 @@ def numpy_loop_fk(Q):  # noqa: N803
     for k, (t1, t2, t3, d4, t5) in enumerate(Q):
         out[k] = (ma_trans(0, 0, 0, t1) @ ma_trans(0, 8, 0, t2) @ ma_trans(0, 8, 0, t3)
                   @ ma_trans(np.pi / 2, 0, d4, np.pi) @ ma_trans(np.pi / 2, 5, 0, t5) @ tool)
+    return out
+
+
+def numpy_loop_ik(xy):
+    """The correct closed form, one target at a time in a Python loop (the simple way)."""
+    out = np.empty((len(xy), 3))
+    for k, (x, y) in enumerate(xy):
+        c2 = (x * x + y * y - 128) / 128
+        t2 = np.arctan2(np.sqrt(1 - c2 * c2), c2)
+        t1 = np.arctan2(y, x) - np.arctan2(8 * np.sin(t2), 8 + 8 * np.cos(t2))
+        out[k] = t1, t2, -t1 - t2
     return out
 
 
@@ -54,36 +69,123 @@ def median_time(fn: Callable[[], object], repeat: int) -> float:
     return statistics.median(times)
 
 
-def cold_symbolic(method: str) -> Callable[[], object]:
+def cold(method: str, *args) -> Callable[[], object]:
     def run():
         sp.core.cache.clear_cache()
-        return getattr(rl.report_arm(), method)()
+        return getattr(rl.report_arm(), method)(*args)
     return run
 
 
-def cases(repeat: int) -> list[dict]:
+class Peer:
+    """Robotics Toolbox for Python on the same arm, if it is installed."""
+
+    def __init__(self):
+        try:
+            import roboticstoolbox as rtb  # noqa: PLC0415
+            from spatialmath import SE3  # noqa: PLC0415
+        except ImportError:
+            self.robot = None
+            return
+        self.rtb, self.SE3 = rtb, SE3
+        links = [rtb.RevoluteMDH(alpha=0, a=0), rtb.RevoluteMDH(alpha=0, a=8),
+                 rtb.RevoluteMDH(alpha=0, a=8),
+                 rtb.PrismaticMDH(alpha=np.pi / 2, a=0, theta=np.pi, qlim=[0, 5]),
+                 rtb.RevoluteMDH(alpha=np.pi / 2, a=5)]
+        self.robot = rtb.DHRobot(links, tool=SE3(4, 0, 0), name="report arm")
+
+    def available(self) -> bool:
+        return self.robot is not None
+
+
+def full_arm_poses(arm, count: int = 200, seed: int = 0):
+    """Random reachable tool poses: FK of random joint values (d4 within its stroke)."""
+    rng = np.random.default_rng(seed)
+    Q = rng.uniform([-np.pi, -np.pi, -np.pi, 0, -np.pi], [np.pi, np.pi, np.pi, 5, np.pi],  # noqa: N806
+                    size=(count, 5))
+    return Q, arm.fk(Q)
+
+
+def rows_for(repeat: int, notebooks: bool) -> list[dict]:
     arm = rl.report_arm()
-    rng = np.random.default_rng(0)
-    Q = rng.uniform(-np.pi, np.pi, size=(SAMPLES, arm.n))  # noqa: N806
-    q = Q[0]
+    peer = Peer()
+    t = tr.report_times()
+    Q = tr.report_program().positions(t)  # noqa: N806 - the report's 2501 samples
+    q = Q[1234]
     np.testing.assert_allclose(arm.fk(Q), numpy_loop_fk(Q), atol=1e-9)  # same answer first
-    rows = [
-        ("fk, one configuration", lambda: arm.fk(q), lambda: numpy_loop_fk(Q[:1]), 10e-6),
-        (f"fk, {SAMPLES} samples batched", lambda: arm.fk(Q), lambda: numpy_loop_fk(Q), 0.3e-3),
-        ("jacobian, one configuration", lambda: arm.jacobian(q), None, None),
-        ("fk_symbolic(), cold cache", cold_symbolic("fk_symbolic"), None, 1.0),
-        ("jacobian_symbolic(), cold cache", cold_symbolic("jacobian_symbolic"), None, None),
-    ]
-    sym_repeat = max(1, min(repeat, 5))
-    out = []
-    for name, fn, reference, target in rows:
-        n = sym_repeat if "symbolic" in name else repeat
-        seconds = median_time(fn, n)
+    rect_t = np.linspace(0, 20, 2001)
+    xy = tr.report_rectangle().positions(rect_t)
+    np.testing.assert_allclose(arm.ik_frame3(xy[:, 0], xy[:, 1], 0.0), numpy_loop_ik(xy),
+                               atol=1e-9)
+    Qp, poses = full_arm_poses(arm)  # noqa: N806
+    psi = np.arctan2(poses[:, 1, 0], poses[:, 0, 0])
+    rows: list[dict] = []
+
+    def add(name, fn, reference=None, peer_fn=None, target=None, n=repeat, note="", per=1):
+        seconds = median_time(fn, n) / per
         ref = median_time(reference, max(1, n // 10)) if reference else None
-        out.append({"case": name, "seconds": seconds, "numpy_loop_seconds": ref,
-                    "target_seconds": target,
-                    "met": None if target is None else seconds <= target})
-    return out
+        other = median_time(peer_fn, max(1, n // 10)) if peer_fn and peer.available() else None
+        rows.append({"case": name, "seconds": seconds, "numpy_loop_seconds": ref,
+                     "rtb_seconds": other, "target_seconds": target,
+                     "met": None if target is None else seconds <= target, "note": note})
+
+    add("fk, one configuration", lambda: arm.fk(q), lambda: numpy_loop_fk(Q[:1]),
+        peer_fn=lambda: peer.robot.fkine(q), target=10e-6)
+    add("fk, 2501 samples (report program)", lambda: arm.fk(Q), lambda: numpy_loop_fk(Q),
+        peer_fn=lambda: peer.robot.fkine(Q), target=0.3e-3)
+    add("jacobian, one configuration", lambda: arm.jacobian(q),
+        peer_fn=lambda: peer.robot.jacob0(q))
+    add("ik_frame3, 2001-sample rectangle", lambda: arm.ik_frame3(xy[:, 0], xy[:, 1], 0.0),
+        lambda: numpy_loop_ik(xy), target=0.3e-3)
+    add("ik_frame3, one target", lambda: arm.ik_frame3(3.0, 4.0, 0.0),
+        lambda: numpy_loop_ik(xy[:1]))
+    rest = Qp[:, 3:]
+    add("ik_tool, 200 poses in one call, per pose",
+        lambda: arm.ik_tool(poses[:, 0, 3], poses[:, 1, 3], psi, rest), target=100e-6, per=200,
+        note="closed form for the whole arm, d4 and theta5 given (the pose's own)")
+    dls = [rl.solve_ik(arm, T, q0=[0.1, 0.5, 0.3, 2.5, 0.0], task="planar") for T in poses]
+    dls_ok = np.mean([r.converged and np.allclose(arm.fk(r.q)[:2, 3], T[:2, 3], atol=1e-8)
+                      for r, T in zip(dls, poses, strict=True)])
+    q_start = [0.1, 0.5, 0.3, 2.5, 0.0]
+    add("solve_ik (DLS), one pose", lambda: rl.solve_ik(arm, poses[0], q0=q_start, task="planar"),
+        peer_fn=lambda: peer.robot.ikine_LM(peer.SE3(poses[0]), q0=[0.1, 0.5, 0.3, 2.5, 0],
+                                            mask=[1, 1, 0, 0, 0, 1]),
+        target=100e-6, n=max(3, repeat // 5),
+        note=f"success on 200 random reachable poses: {dls_ok:.0%}, median iterations "
+             f"{np.median([r.iterations for r in dls]):.0f}")
+    if peer.available():
+        results = [peer.robot.ikine_LM(peer.SE3(T), q0=[0.1, 0.5, 0.3, 2.5, 0],
+                                       mask=[1, 1, 0, 0, 0, 1]) for T in poses]
+        ok = np.mean([r.success and np.allclose(peer.robot.fkine(r.q).A[:2, 3], T[:2, 3],
+                                                atol=1e-6) for r, T in zip(results, poses,
+                                                                             strict=True)])
+        rows[-1]["note"] += f"; Robotics Toolbox ikine_LM success {ok:.0%}"
+    sym_n = max(1, min(repeat, 5))
+    add("fk_symbolic(), cold cache", cold("fk_symbolic"), target=1.0, n=sym_n)
+    add("jacobian_symbolic(), cold cache", cold("jacobian_symbolic"), n=sym_n)
+    add("statics_symbolic(), cold cache", cold("statics_symbolic"), n=sym_n)
+    teach = widgets.teach(arm)
+    angles = iter(np.tile(np.arange(-170, 171, 10.0), 1000))
+    add("teach: one slider change (kernel side)",
+        lambda: setattr(teach.sliders[1], "value", next(angles)), target=20e-3,
+        n=max(3, repeat // 5))
+    if notebooks:
+        rows.extend(notebook_rows())
+    return rows
+
+
+def notebook_rows() -> list[dict]:
+    """Execution time of each chapter notebook, on a copy, in a fresh kernel."""
+    from tools.execute_notebooks import execute  # noqa: PLC0415
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
+            copy = Path(tmp) / path.name
+            copy.write_bytes(path.read_bytes())
+            rows.append({"case": f"notebook {path.stem}", "seconds": execute(copy),
+                         "numpy_loop_seconds": None, "rtb_seconds": None,
+                         "target_seconds": None, "met": None, "note": "one run"})
+    return rows
 
 
 def format_table(rows: list[dict]) -> str:
@@ -91,14 +193,21 @@ def format_table(rows: list[dict]) -> str:
         if s is None:
             return "-"
         return f"{s * 1e6:.1f} us" if s < 1e-3 else f"{s * 1e3:.2f} ms" if s < 1 else f"{s:.2f} s"
-    lines = [f"{'case':36} {'robotlab':>10} {'numpy loop':>11} {'ratio':>7} {'target':>9}  met",
-             "-" * 82]
+
+    def ratio(other, mine):
+        return f"{other / mine:.1f}x" if other else "-"
+
+    head = (f"{'case':40} {'robotlab':>10} {'numpy loop':>11} {'ratio':>7} {'RTB':>10} "
+            f"{'ratio':>7} {'target':>9}  met")
+    lines = [head, "-" * len(head)]
     for r in rows:
-        ref = r["numpy_loop_seconds"]
-        ratio = f"{ref / r['seconds']:.0f}x" if ref else "-"
         met = {True: "yes", False: "NO", None: "-"}[r["met"]]
-        lines.append(f"{r['case']:36} {fmt(r['seconds']):>10} {fmt(ref):>11} {ratio:>7} "
+        lines.append(f"{r['case']:40} {fmt(r['seconds']):>10} {fmt(r['numpy_loop_seconds']):>11} "
+                     f"{ratio(r['numpy_loop_seconds'], r['seconds']):>7} "
+                     f"{fmt(r['rtb_seconds']):>10} {ratio(r['rtb_seconds'], r['seconds']):>7} "
                      f"{fmt(r['target_seconds']):>9}  {met}")
+        if r["note"]:
+            lines.append(f"{'':42}{r['note']}")
     return "\n".join(lines)
 
 
@@ -106,12 +215,14 @@ def main(argv: list[str] | None = None) -> list[dict]:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=50, help="timed runs per case")
     parser.add_argument("--json", type=Path, default=RESULTS, help="where to save the table")
+    parser.add_argument("--no-notebooks", action="store_true", help="skip the notebook timings")
     args = parser.parse_args(argv)
-    rows = cases(args.repeat)
+    rows = rows_for(args.repeat, notebooks=not args.no_notebooks)
     print(format_table(rows))
     args.json.parent.mkdir(parents=True, exist_ok=True)
     meta = {"python": platform.python_version(), "numpy": np.__version__,
-            "sympy": sp.__version__, "machine": platform.machine(), "repeat": args.repeat}
+            "sympy": sp.__version__, "machine": platform.machine(), "repeat": args.repeat,
+            "peer": Peer().available()}
     args.json.write_text(json.dumps({"meta": meta, "rows": rows}, indent=2))
     return rows
 
