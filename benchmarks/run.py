@@ -81,8 +81,8 @@ class Peer:
 
     def __init__(self):
         try:
-            import roboticstoolbox as rtb  # noqa: PLC0415
-            from spatialmath import SE3  # noqa: PLC0415
+            import roboticstoolbox as rtb
+            from spatialmath import SE3
         except ImportError:
             self.robot = None
             return
@@ -175,7 +175,7 @@ def rows_for(repeat: int, notebooks: bool) -> list[dict]:
 
 def notebook_rows() -> list[dict]:
     """Execution time of each chapter notebook, on a copy, in a fresh kernel."""
-    from tools.execute_notebooks import execute  # noqa: PLC0415
+    from tools.execute_notebooks import execute
 
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
