@@ -11,6 +11,7 @@ installed by ``pip install -r benchmarks/requirements.txt``; without it its colu
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import platform
 import statistics
@@ -175,16 +176,18 @@ def rows_for(repeat: int, notebooks: bool) -> list[dict]:
 
 def notebook_rows() -> list[dict]:
     """Execution time of each chapter notebook, on a copy, in a fresh kernel."""
-    from tools.execute_notebooks import execute
-
+    spec = importlib.util.spec_from_file_location("execute_notebooks",
+                                                  ROOT / "tools" / "execute_notebooks.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
             copy = Path(tmp) / path.name
             copy.write_bytes(path.read_bytes())
-            rows.append({"case": f"notebook {path.stem}", "seconds": execute(copy),
+            rows.append({"case": f"notebook {path.stem}", "seconds": module.execute(copy),
                          "numpy_loop_seconds": None, "rtb_seconds": None,
-                         "target_seconds": None, "met": None, "note": "one run"})
+                         "target_seconds": None, "met": None, "note": ""})
     return rows
 
 
