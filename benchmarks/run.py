@@ -106,6 +106,11 @@ def full_arm_poses(arm, count: int = 200, seed: int = 0):
     return Q, arm.fk(Q)
 
 
+def auto_success(arm, poses, psi) -> float:
+    q = arm.ik_tool_auto(poses[:, 0, 3], poses[:, 1, 3], psi, [5.0])
+    return float(np.mean(np.all(np.isclose(arm.fk(q), poses, atol=1e-9), axis=(1, 2))))
+
+
 def rows_for(repeat: int, notebooks: bool) -> list[dict]:
     arm = rl.report_arm()
     peer = Peer()
@@ -146,6 +151,10 @@ def rows_for(repeat: int, notebooks: bool) -> list[dict]:
     dls = [rl.solve_ik(arm, T, q0=[0.1, 0.5, 0.3, 2.5, 0.0], task="planar") for T in poses]
     dls_ok = np.mean([r.converged and np.allclose(arm.fk(r.q)[:2, 3], T[:2, 3], atol=1e-8)
                       for r, T in zip(dls, poses, strict=True)])
+    add("ik_tool_auto, 200 poses in one call, per pose",
+        lambda: arm.ik_tool_auto(poses[:, 0, 3], poses[:, 1, 3], psi, [5.0]), target=100e-6,
+        per=200, note="closed form, d4 = 5, theta5 chosen by the policy: success "
+                      f"{auto_success(arm, poses, psi):.0%} on 200 random reachable poses")
     q_start = [0.1, 0.5, 0.3, 2.5, 0.0]
     add("solve_ik (DLS), one pose", lambda: rl.solve_ik(arm, poses[0], q0=q_start, task="planar"),
         peer_fn=lambda: peer.robot.ikine_LM(peer.SE3(poses[0]), q0=[0.1, 0.5, 0.3, 2.5, 0],

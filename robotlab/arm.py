@@ -189,12 +189,7 @@ class SerialArm:
         if not (np.allclose(wrist[..., 2, :], [0, 0, 1, 0]) and np.allclose(wrist[..., :2, 2], 0)):
             raise ValueError(f"{self.name}: the joints after frame 3 take the tool out of the "
                              "XY plane; ik_tool solves planar arms only")
-        target = np.zeros((*x.shape, 4, 4))
-        target[...] = np.eye(4)
-        c, s = np.cos(psi), np.sin(psi)
-        target[..., 0, 0], target[..., 0, 1], target[..., 1, 0], target[..., 1, 1] = c, -s, s, c
-        target[..., 0, 3], target[..., 1, 3] = x, y
-        frame3 = target @ np.linalg.inv(wrist)
+        frame3 = ik.planar_target(x, y, psi) @ np.linalg.inv(wrist)
         phi = np.arctan2(frame3[..., 1, 0], frame3[..., 0, 0])
         try:
             first = self.ik_frame3(frame3[..., 0, 3], frame3[..., 1, 3], phi, branch)
@@ -228,6 +223,49 @@ class SerialArm:
         if self.dh.convention != "modified":
             raise ValueError("the statics recursion is written for modified DH tables")
         return statics.symbolic_loads(self, force, moment)
+
+
+    def ik_tool_auto(self, x, y, psi, fixed=None, branch: int = 1) -> np.ndarray:
+        """All n joint values for the tool pose (x, y, psi), the redundancy resolved for you.
+
+        The joints between frame 3 and the last one are ``fixed`` (shape (..., n - 4);
+        default: the middle of their limits, 0 where unlimited; for the report's arm that
+        is d4 = 2.5). The last joint, which must be revolute (theta5), swings frame 3 on a
+        circle around frame n; it is chosen to put frame 3 at sqrt(L1^2 + L2^2) from the
+        base, where the 2R chain is best conditioned (theta2 = +-90 deg), or as close to that
+        as the circle allows. Raises :class:`~robotlab.UnreachableError` when no point of the
+        circle is within reach.
+
+        >>> from robotlab import report_arm
+        >>> arm = report_arm()
+        >>> q = arm.ik_tool_auto(10.0, 5.0, 0.3)
+        >>> bool(np.allclose(arm.fk(q)[:2, 3], [10, 5])), float(q[3])
+        (True, 2.5)
+        """
+        L1, L2 = self.planar_links  # noqa: N806
+        if self.n < 4 or self.dh.kinds[-1] != "R":
+            raise ValueError(f"{self.name}: ik_tool_auto needs at least 4 joints, the last one "
+                             "revolute")
+        if fixed is None:
+            fixed = [np.mean(j.limits) if j.limits else 0.0 for j in self.dh.joints[3:-1]]
+        fixed = np.asarray(fixed, dtype=float)
+        x, y, psi = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, psi)))
+        fixed = np.broadcast_to(fixed, (*x.shape, self.n - 4))
+        probe = np.concatenate([np.zeros((*x.shape, 3)), fixed, np.zeros((*x.shape, 1))], -1)
+        frames = self.frames(probe)
+        a = (np.linalg.inv(frames[..., -2, :, :]) @ frames[..., 3, :, :])[..., :2, 3]  # 3 in n
+        tool = np.linalg.inv(frames[..., -2, :, :]) @ frames[..., -1, :, :]  # tool in frame n
+        frame_n = ik.planar_target(x, y, psi) @ np.linalg.inv(tool)
+        p_n = frame_n[..., :2, 3]
+        psi_n = np.arctan2(frame_n[..., 1, 0], frame_n[..., 0, 0])
+        rho, d = np.hypot(a[..., 0], a[..., 1]), np.hypot(p_n[..., 0], p_n[..., 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            k = (L1**2 + L2**2 - d**2 - rho**2) / (2 * d * rho)
+        spread = np.arccos(np.clip(np.nan_to_num(k, nan=1.0), -1.0, 1.0))
+        beta = np.arctan2(p_n[..., 1], p_n[..., 0]) + spread  # direction from frame n to 3
+        last = ik.wrap(psi_n + np.arctan2(a[..., 1], a[..., 0]) - beta)
+        rest = np.concatenate([fixed, last[..., None]], axis=-1)
+        return self.ik_tool(x, y, psi, rest, branch)
 
 
 def geometric_jacobian(axis_frames: Sequence[sp.Matrix], tool: sp.Matrix,

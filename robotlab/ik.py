@@ -173,10 +173,19 @@ def pose_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
     return np.concatenate([dp, dtheta])
 
 
-def planar_target(x: float, y: float, psi: float) -> np.ndarray:
-    """The 4x4 pose with position (x, y, 0) and x axis at angle psi in the XY plane."""
+def planar_target(x, y, psi) -> np.ndarray:
+    """Poses (..., 4, 4) at (x, y, 0) with the x axis at angle psi in the XY plane.
+
+    >>> planar_target(1.0, 2.0, 0.0)[:2, 3].tolist()
+    [1.0, 2.0]
+    """
+    x, y, psi = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, psi)))
     c, s = np.cos(psi), np.sin(psi)
-    return np.array([[c, -s, 0, x], [s, c, 0, y], [0, 0, 1, 0], [0, 0, 0, 1]])
+    target = np.zeros((*x.shape, 4, 4))
+    target[..., 0, 0], target[..., 0, 1], target[..., 1, 0], target[..., 1, 1] = c, -s, s, c
+    target[..., 2, 2], target[..., 3, 3] = 1.0, 1.0
+    target[..., 0, 3], target[..., 1, 3] = x, y
+    return target
 
 
 def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,

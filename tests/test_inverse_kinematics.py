@@ -172,3 +172,28 @@ def test_symbolic_closed_form_equals_numeric():
 def test_self_collisions():
     assert rl.self_collisions(ARM, [0, np.pi / 2, 0, 5, 0]) == []
     assert ("1-2", "5-tool") in rl.self_collisions(ARM, [0, 0, 0, 0, 0])
+
+
+def test_ik_tool_auto_reaches_every_reachable_pose_with_full_stroke():
+    """Poses from FK of random joints (d4 in [0, 5]): with d4 = 5 every one is reached, frame 3
+    where the policy puts it (sqrt(L1^2 + L2^2) from the base, theta2 = +-90 deg, when it can)."""
+    rng = np.random.default_rng(21)
+    Q = rng.uniform([-np.pi] * 3 + [0, -np.pi], [np.pi] * 3 + [5, np.pi], size=(500, 5))
+    poses = ARM.fk(Q)
+    psi = np.arctan2(poses[:, 1, 0], poses[:, 0, 0])
+    q = ARM.ik_tool_auto(poses[:, 0, 3], poses[:, 1, 3], psi, fixed=[5.0])
+    np.testing.assert_allclose(ARM.fk(q), poses, atol=1e-9)
+    r3 = np.linalg.norm(ARM.frames(q)[:, 3, :2, 3], axis=-1)
+    on_policy = np.isclose(np.abs(q[:, 1]), np.pi / 2)
+    np.testing.assert_allclose(r3[on_policy], np.hypot(8, 8), atol=1e-9)
+    assert on_policy.mean() > 0.5
+
+
+def test_ik_tool_auto_default_and_errors():
+    q = ARM.ik_tool_auto(10.0, 5.0, 0.3)
+    assert q[3] == 2.5  # the middle of the slide's stroke
+    np.testing.assert_allclose(ARM.fk(q)[:2, 3], [10, 5], atol=1e-9)
+    with pytest.raises(rl.UnreachableError):
+        ARM.ik_tool_auto(26.0, 0.0, 0.0)  # beyond 16 + sqrt(5^2 + 2.5^2) + 4 for d4 = 2.5
+    with pytest.raises(ValueError, match="at least 4 joints"):
+        rl.planar_3r().ik_tool_auto(1.0, 1.0, 0.0)
