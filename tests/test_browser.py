@@ -1,6 +1,6 @@
-"""In a real browser: JupyterLab on 127.0.0.1, headless Chromium driven by Playwright.
+"""In a real browser: a Jupyter server on 127.0.0.1, headless Chromium driven by Playwright.
 
-Opens chapter notebooks, runs them, moves a joint slider of ``teach`` and the target of the IK
+Opens chapter notebooks in JupyterLab (and the FK notebook in Notebook 7 too), runs them, moves a joint slider of ``teach`` and the target of the IK
 explorer, and checks that the drawn arm and the displayed numbers changed to the values
 robotlab's FK and IK give. Screenshots go to ``tests/browser-artifacts/`` (on failure too).
 Skips where no Chromium is installed, except under CI (CI=true), where it must run.
@@ -66,7 +66,8 @@ def lab(tmp_path_factory):
     server = subprocess.Popen(
         [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--allow-root",
          f"--port={port}", "--ip=127.0.0.1", f"--IdentityProvider.token={TOKEN}",
-         f"--ServerApp.root_dir={work / 'notebooks'}", "--expose-app-in-browser"],
+         f"--ServerApp.root_dir={work / 'notebooks'}", "--expose-app-in-browser",
+         "--JupyterNotebookApp.expose_app_in_browser=True"],
         env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     url = f"http://127.0.0.1:{port}"
     deadline = time.monotonic() + 60
@@ -105,9 +106,13 @@ def page(browser_context, request):
     page.close()
 
 
-def open_and_run(page, lab: str, notebook: str):
-    """Open a notebook in Lab, run all cells (the command resolves when they have run)."""
-    page.goto(f"{lab}/lab/tree/{notebook}?token={TOKEN}")
+FRONTENDS = {"jupyterlab": "lab/tree", "notebook7": "notebooks"}
+
+
+def open_and_run(page, lab: str, notebook: str, frontend: str = "jupyterlab"):
+    """Open a notebook in JupyterLab or Notebook 7, run all cells (the command resolves when
+    they have run)."""
+    page.goto(f"{lab}/{FRONTENDS[frontend]}/{notebook}?token={TOKEN}")
     current = "window.jupyterapp.shell.currentWidget"
     page.wait_for_function(
         f"(path) => window.jupyterapp && {current} && {current}.context"
@@ -130,6 +135,17 @@ def slider(panel, label: str):
     return row
 
 
+def drag(row, dx: float) -> float:
+    """Drag the slider's handle dx pixels with the mouse; return the slider's new value."""
+    box = row.locator(".noUi-handle").bounding_box()
+    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+    row.page.mouse.move(x, y)
+    row.page.mouse.down()
+    row.page.mouse.move(x + dx, y, steps=5)
+    row.page.mouse.up()
+    return float(row.locator(".widget-readout").inner_text().replace("−", "-"))
+
+
 def press(row, key: str, times: int):
     handle = row.locator(".noUi-handle")
     handle.focus()
@@ -137,14 +153,17 @@ def press(row, key: str, times: int):
         handle.press(key)
 
 
-def test_teach_slider_moves_the_arm(page, lab):
-    panel = open_and_run(page, lab, "02-forward-kinematics.ipynb")
+@pytest.mark.parametrize("frontend", sorted(FRONTENDS))
+def test_teach_slider_moves_the_arm(page, lab, frontend):
+    panel = open_and_run(page, lab, "02-forward-kinematics.ipynb", frontend)
     theta1 = slider(panel, "θ1 [°]")
     assert theta1.locator(".widget-readout").inner_text().strip() == "20"
     image = panel.locator(".widget-image").first
     before = image.get_attribute("src")
-    press(theta1, "ArrowRight", 10)  # 1 degree a step: 20 -> 30
-    q = np.array([np.radians(30), np.radians(50), np.radians(-40), 3.0, np.radians(60)])
+    # With the mouse, as a lecturer would (Notebook 7 keeps arrow keys for itself).
+    value = drag(theta1, 15)
+    assert value != 20
+    q = np.array([np.radians(value), np.radians(50), np.radians(-40), 3.0, np.radians(60)])
     x, y = rl.report_arm().fk(q)[:2, 3]
     readout = panel.locator(".tool-x").first
     page.wait_for_function("([el, want]) => el.textContent === want",
