@@ -1,9 +1,10 @@
 """In a real browser: a Jupyter server on 127.0.0.1, headless Chromium driven by Playwright.
 
-Opens chapter notebooks in JupyterLab (and the FK notebook in Notebook 7 too), runs them, moves a joint slider of ``teach`` and the target of the IK
-explorer, and checks that the drawn arm and the displayed numbers changed to the values
-robotlab's FK and IK give. Screenshots go to ``tests/browser-artifacts/`` (on failure too).
-Skips where no Chromium is installed, except under CI (CI=true), where it must run.
+Opens chapter notebooks in JupyterLab (and the FK notebook in Notebook 7 too), runs them,
+moves a joint slider of ``teach`` and the target of the IK explorer, and checks that the drawn
+arm and the displayed numbers changed to the values robotlab's FK and IK give. Screenshots go
+to ``tests/browser-artifacts/`` (on failure too). Skips where no Chromium is installed, except
+under CI (CI=true), where it must run.
 """
 
 from __future__ import annotations
