@@ -15,6 +15,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -173,6 +174,14 @@ def pose_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
     return np.concatenate([dp, dtheta])
 
 
+def planar_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """[dx, dy, dpsi] from the current to the target pose of a planar arm (cheap form of
+    ``pose_error(...)[[0, 1, 5]]`` when both rotations are about z)."""
+    dpsi = math.atan2(target[1, 0] * current[0, 0] - target[0, 0] * current[1, 0],
+                      target[0, 0] * current[0, 0] + target[1, 0] * current[1, 0])
+    return np.array([target[0, 3] - current[0, 3], target[1, 3] - current[1, 3], dpsi])
+
+
 def planar_target(x, y, psi) -> np.ndarray:
     """Poses (..., 4, 4) at (x, y, 0) with the x axis at angle psi in the XY plane.
 
@@ -212,12 +221,19 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
         raise ValueError(f"target must be a finite 4x4 pose (or (x, y, psi) for task='planar'); "
                          f"got shape {target.shape}")
     rows = TASK_ROWS[task]
+    if task == "planar":
+        def task_error(q):
+            return planar_error(arm.fk(q), target)
+    else:
+        def task_error(q):
+            return pose_error(arm.fk(q), target)[rows]
+    identity_task = np.eye(len(rows))
     low, high, limited, revolute = _limits(arm)
     finite_low, finite_high = np.where(limited, low, 0.0), np.where(limited, high, 1.0)
     mid, span = (finite_low + finite_high) / 2, finite_high - finite_low
     q = _project(np.zeros(arm.n) if q0 is None else np.array(q0, dtype=float), low, high,
                  limited, revolute)
-    e = pose_error(arm.fk(q), target)[rows]
+    e = task_error(q)
     error, lam = float(np.linalg.norm(e)), damping
     for iteration in range(max_iter):
         if error < tol:
@@ -227,7 +243,7 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
         free = np.ones(arm.n)
         for _ in range(arm.n):  # joints at a limit that the step would push further: frozen
             Jf = J * free  # noqa: N806
-            step = Jf.T @ np.linalg.solve(Jf @ Jf.T + lam**2 * np.eye(len(rows)), e)
+            step = Jf.T @ np.linalg.solve(Jf @ Jf.T + lam**2 * identity_task, e)
             blocked = limited & (free > 0) & (((q >= high - 1e-12) & (step > 0))
                                               | ((q <= low + 1e-12) & (step < 0)))
             if not blocked.any():
@@ -236,11 +252,11 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
         candidates = [step]
         if error > NULL_SPACE_UNTIL:
             grad_h = np.where(limited, -(q - mid) / span, 0.0) * free
-            null = (np.eye(arm.n) - np.linalg.pinv(Jf) @ Jf) @ grad_h
+            null = _null_space_part(Jf, grad_h)
             candidates.insert(0, step + null_gain * null)
         for candidate in candidates:
             trial = _project(q + candidate, low, high, limited, revolute)
-            e_trial = pose_error(arm.fk(trial), target)[rows]
+            e_trial = task_error(trial)
             error_trial = float(np.linalg.norm(e_trial))
             if error_trial < error:
                 q, e, error, lam = trial, e_trial, error_trial, max(lam / 3, 1e-6)
@@ -254,6 +270,14 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
     return IKResult(q, False, max_iter, error,
                     f"did not converge: error {error:.2e} after {max_iter} iterations "
                     f"(target out of reach, or blocked by joint limits{why})")
+
+
+def _null_space_part(J: np.ndarray, v: np.ndarray) -> np.ndarray:  # noqa: N803
+    """(I - J^+ J) v, with J^+ = J^T (J J^T)^-1 (least squares where J J^T is singular)."""
+    try:
+        return v - J.T @ np.linalg.solve(J @ J.T, J @ v)
+    except np.linalg.LinAlgError:
+        return v - np.linalg.pinv(J) @ (J @ v)
 
 
 def _limits(arm):
