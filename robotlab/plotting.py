@@ -121,8 +121,16 @@ def set_limits(ax, extent: float, margin: float = 1.1) -> None:
     ax.set_ylim(-extent * margin, extent * margin)
 
 
-def plot_joints(arm: SerialArm, t, Q, axes=None, **line):  # noqa: N803
-    """One subplot per joint against time, in degrees or length units (the report's Figure 2)."""
+def plot_joints(arm: SerialArm, t, Q, axes=None, unwrap: bool = False, **line):  # noqa: N803
+    """One subplot per joint against time, in degrees or length units (the report's Figure 2).
+
+    ``unwrap=True`` removes the false 360-degree jumps of revolute angles that IK returns
+    wrapped to (-180, 180].
+    """
+    Q = np.array(Q, dtype=float)  # noqa: N806
+    if unwrap:
+        revolute = np.array(list(arm.dh.kinds)) == "R"
+        Q[:, revolute] = np.unwrap(Q[:, revolute], axis=0)
     labels = [joint_label(arm, i) for i in range(arm.n)]
     return _stacked(t, joint_display_values(arm, Q), labels, axes, **line)
 

@@ -73,3 +73,12 @@ def test_joint_load_plot_keeps_values_and_names_units():
     assert [ax.get_ylabel() for ax in fig.axes] == ["l1 [N·m]", "l2 [N·m]", "l3 [N·m]", "l4 [N]",
                                                     "l5 [N·m]"]
     np.testing.assert_allclose(fig.axes[4].lines[0].get_ydata(), [5.0, 0.5])  # no deg scaling
+
+
+def test_joint_plot_can_unwrap_revolute_angles():
+    arm = rl.report_arm()
+    Q = np.array([[3.1, 0, 0, 4.0, 0], [-3.1, 0, 0, 4.0, 0]])  # a wrap between the samples
+    fig = pl.plot_joints(arm, [0.0, 1.0], Q, unwrap=True)
+    np.testing.assert_allclose(fig.axes[0].lines[0].get_ydata(),
+                               np.degrees([3.1, 2 * np.pi - 3.1]))
+    np.testing.assert_allclose(fig.axes[3].lines[0].get_ydata(), [4.0, 4.0])
