@@ -296,8 +296,8 @@ class StaticsExplorer(Explorer):
         self.drawing = plotting.ArmDrawing(arm, self.q, ax_arm)
         plotting.set_limits(ax_arm, extent)
         ax_arm.set_title("arm and tool force")
-        (self.arrow,) = ax_arm.plot([], [], "-", color="C3", lw=2.5)
-        (self.arrow_head,) = ax_arm.plot([], [], "o", color="C3", ms=5)
+        (self.arrow,) = ax_arm.plot([], [], "-", color="C3", lw=2.5, zorder=6)
+        (self.arrow_head,) = ax_arm.plot([], [], ">", color="C3", ms=7, zorder=6)
         self.scale = 0.25 * extent
         labels = [f"l{i + 1}" for i in range(arm.n)]
         self.bars = ax_bar.bar(labels, np.zeros(arm.n), color="C0")
@@ -331,6 +331,7 @@ class StaticsExplorer(Explorer):
         tip = T[:2, 3] + self.scale * base_force[:2] / 20
         self.arrow.set_data([T[0, 3], tip[0]], [T[1, 3], tip[1]])
         self.arrow_head.set_data([tip[0]], [tip[1]])
+        self.arrow_head.set_marker((3, 0, np.degrees(np.arctan2(*base_force[1::-1])) - 90))
         for bar, value in zip(self.bars, self.loads, strict=True):
             bar.set_height(value)
         needed = max(1.0, float(np.abs(self.loads).max()) * 1.15)
