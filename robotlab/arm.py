@@ -220,8 +220,6 @@ class SerialArm:
 
     def statics_symbolic(self, force=None, moment=None) -> statics.StaticLoads:
         """The recursion in symbols; default wrench f6 = (f6x, f6y, f6z), n6 = 0, tool frame."""
-        if self.dh.convention != "modified":
-            raise ValueError("the statics recursion is written for modified DH tables")
         return statics.symbolic_loads(self, force, moment)
 
 

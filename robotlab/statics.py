@@ -74,9 +74,17 @@ def _numeric_matvec(R, v):  # noqa: N803
     return np.einsum("...ij,...j->...i", R, v)
 
 
+def _require_modified(arm) -> None:
+    # The recursion reads joint i's axis as z of frame i: true in the modified convention only.
+    if arm.dh.convention != "modified":
+        raise ValueError(f"{arm.name}: the statics recursion needs a modified DH table (joint i "
+                         "on z_i); for a standard table use tau = arm.jacobian(q).T @ wrench")
+
+
 def numeric_loads(arm, q, force, moment=(0, 0, 0), frame: str = "tool",
                   masses: LinkMasses | None = None, gravity=(0, 0, -9.81)) -> StaticLoads:
     """Numeric statics at joint values q (n,) or (N, n); wrench given in the tool or base frame."""
+    _require_modified(arm)
     frames = arm.frames(q)  # (..., n + 2, 4, 4): base, 1..n, tool
     force, moment = _wrench(force, moment)
     if frame not in ("tool", "base"):
@@ -105,6 +113,7 @@ def numeric_loads(arm, q, force, moment=(0, 0, 0), frame: str = "tool",
 def symbolic_loads(arm, force=None, moment=None) -> StaticLoads:
     """The same recursion in sympy, from the DH table's link transforms; the default wrench is
     the report's f6 = (f6x, f6y, f6z) in the tool frame with n6 = 0."""
+    _require_modified(arm)
     force = sp.Matrix(sp.symbols("f6x f6y f6z", real=True)) if force is None else sp.Matrix(force)
     moment = sp.zeros(3, 1) if moment is None else sp.Matrix(moment)
     transforms = [*arm.dh.link_transforms()[1:], arm.tool]

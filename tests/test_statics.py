@@ -122,3 +122,19 @@ def test_bad_wrench(kwargs, message):
 def test_bad_masses():
     with pytest.raises(ValueError, match="5 masses and 5 centres"):
         rl.report_arm().static_loads([0] * 5, masses=LinkMasses([1, 2], [[0, 0, 0]] * 2))
+
+
+def test_standard_tables_are_refused_with_the_way_out():
+    """The recursion reads joint i on z_i (modified); a standard table would give wrong loads."""
+    arm = rl.planar_2r(2, 1)
+    base, table = arm.dh.to_standard()
+    standard = rl.SerialArm(table, tool=arm.tool, base=base)
+    for call in (lambda: standard.joint_loads([0.3, 0.4], [1, 0, 0]),
+                 lambda: standard.statics_symbolic()):
+        with pytest.raises(ValueError, match=r"modified DH table.*jacobian\(q\)\.T"):
+            call()
+    # and the way out the message names gives the modified arm's loads
+    q, wrench = [0.3, 0.4], np.array([1.0, 0, 0, 0, 0, 0])
+    R = standard.fk(q)[:3, :3]
+    np.testing.assert_allclose(standard.jacobian(q).T @ np.r_[R @ wrench[:3], R @ wrench[3:]],
+                               arm.joint_loads(q, wrench[:3]), atol=1e-12)
