@@ -40,6 +40,7 @@ if CHROMIUM is None:
                 allow_module_level=True)
 
 playwright_api = pytest.importorskip("playwright.sync_api")
+expect = playwright_api.expect
 
 
 def free_port() -> int:
@@ -166,12 +167,13 @@ def test_teach_slider_moves_the_arm(page, lab, frontend):
     assert value != 20
     q = np.array([np.radians(value), np.radians(50), np.radians(-40), 3.0, np.radians(60)])
     x, y = rl.report_arm().fk(q)[:2, 3]
-    readout = panel.locator(".tool-x").first
-    page.wait_for_function("([el, want]) => el.textContent === want",
-                           arg=[readout.element_handle(), f"{x:.4f}"], timeout=60_000)
-    assert panel.locator(".tool-y").first.inner_text() == f"{y:.4f}"
-    assert panel.locator(".drawn-xy").first.inner_text() == f"({x:.4f}, {y:.4f})"
-    assert image.get_attribute("src") != before  # the drawing was redrawn
+    # expect() re-queries the locator until it matches: the HTML widget replaces its content
+    # on every update, so a handle to the span taken now could go stale before the kernel
+    # answers (it did on a loaded CI machine).
+    expect(panel.locator(".tool-x").first).to_have_text(f"{x:.4f}", timeout=60_000)
+    expect(panel.locator(".tool-y").first).to_have_text(f"{y:.4f}")
+    expect(panel.locator(".drawn-xy").first).to_have_text(f"({x:.4f}, {y:.4f})")
+    expect(image).not_to_have_attribute("src", before)  # the drawing was redrawn
 
 
 def test_ik_explorer_follows_the_target(page, lab):
@@ -182,14 +184,9 @@ def test_ik_explorer_follows_the_target(page, lab):
     expected = [np.degrees(arm.ik_frame3(5.5, 9.0, np.radians(30), b)) for b in (1, -1)]
     text = "<br>".join(f"branch {b:+d}: θ = ({', '.join(f'{v:.2f}' for v in q)})°"
                        for b, q in zip((1, -1), expected, strict=True))
-    solutions = panel.locator(".ik-solutions").first
-    want = text.replace("<br>", "")
-    try:
-        page.wait_for_function("([el, want]) => el.textContent === want",
-                               arg=[solutions.element_handle(), want], timeout=60_000)
-    except playwright_api.TimeoutError:
-        assert solutions.text_content() == want
+    expect(panel.locator(".ik-solutions").first).to_have_text(text.replace("<br>", ""),
+                                                              timeout=60_000)
     press(x_slider, "End", 1)  # the far end of the slider: out of reach
     unreachable = panel.locator(".ik-unreachable").first
-    unreachable.wait_for(timeout=60_000)
-    assert "from the base" in unreachable.locator("xpath=..").inner_text()
+    expect(unreachable).to_be_visible(timeout=60_000)
+    expect(unreachable.locator("xpath=..")).to_contain_text("from the base")
