@@ -67,8 +67,10 @@ def tool_env() -> dict:
 
 
 def lab(args: list[str]) -> None:
-    run([PYTHON, "-m", "jupyter", "lab", "--notebook-dir", ROOT / "notebooks", *args],
-        env=tool_env())
+    # Jupyter refuses to start as root unless told; in a container root is the only user.
+    as_root = ["--allow-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
+    run([PYTHON, "-m", "jupyter", "lab", "--notebook-dir", ROOT / "notebooks", *as_root,
+         *args], env=tool_env())
 
 
 def test(args: list[str]) -> None:

@@ -1,0 +1,57 @@
+"""The README's first command, ``python3 course.py lab``, starts JupyterLab on notebooks/
+(as root too, as in a container) and serves the chapter notebooks."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+TOKEN = "robotlab-course-command-test"
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def get_json(url: str):
+    with urllib.request.urlopen(url, timeout=2) as response:
+        return json.load(response)
+
+
+def test_course_lab_serves_the_notebooks():
+    port = free_port()
+    server = subprocess.Popen(
+        [sys.executable, str(ROOT / "course.py"), "lab", "--no-browser", "--ip=127.0.0.1",
+         f"--port={port}", f"--IdentityProvider.token={TOKEN}"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+        start_new_session=True)  # course.py runs jupyter as a child: stop the whole group
+    url = f"http://127.0.0.1:{port}/api"
+    try:
+        deadline = time.monotonic() + 90
+        while True:
+            assert server.poll() is None, f"course.py lab exited:\n{server.stderr.read()[-2000:]}"
+            try:
+                get_json(f"{url}/status?token={TOKEN}")
+                break
+            except OSError:
+                assert time.monotonic() < deadline, "JupyterLab did not answer within 90 s"
+                time.sleep(0.3)
+        served = {item["name"] for item in get_json(f"{url}/contents?token={TOKEN}")["content"]}
+        on_disk = {p.name for p in (ROOT / "notebooks").glob("*.ipynb")}
+        assert on_disk and on_disk <= served
+        lab_page = urllib.request.urlopen(f"http://127.0.0.1:{port}/lab?token={TOKEN}",
+                                          timeout=5).read().decode()
+        assert "JupyterLab" in lab_page
+    finally:
+        os.killpg(server.pid, signal.SIGTERM)
+        server.wait(timeout=30)
