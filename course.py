@@ -5,8 +5,12 @@
     python3 course.py test       run every test: ruff, unit tests, doctests, notebooks (nbval)
     python3 course.py execute    re-execute notebooks in place in a fresh kernel (authors)
     python3 course.py bench      run the benchmarks and print their table
+    python3 course.py validate [NOTEBOOK ...] check graded exercises as the grader will
+                                 (default: notebooks/assignments/, the student edition's)
     python3 course.py student-edition [OUT]   build the student edition (instructors)
     python3 course.py autograde SUBMISSIONS   grade a folder of submissions (instructors)
+
+The student edition has only lab and validate; the others need the developers' repository.
 
 Extra arguments go to the tool: ``course.py test -k fk``, ``course.py lab --port 8890``,
 ``course.py execute notebooks/02-forward-kinematics.ipynb``.
@@ -92,15 +96,28 @@ def grading(command: str):
     return run_grading
 
 
-COMMANDS = {"lab": lab, "test": test, "execute": execute, "bench": bench,
+def validate(args: list[str]) -> None:
+    run([PYTHON, ROOT / "tools" / "validate.py", *args], env=tool_env())
+
+
+COMMANDS = {"lab": lab, "test": test, "execute": execute, "bench": bench, "validate": validate,
             "student-edition": grading("student-edition"), "autograde": grading("autograde")}
+# What each command needs besides robotlab (the student edition: notebooks, validate.py).
+NEEDS = {"lab": "notebooks", "test": "tests", "execute": "tools/execute_notebooks.py",
+         "bench": "benchmarks/run.py", "validate": "tools/validate.py",
+         "student-edition": "course/source", "autograde": "course/source"}
 
 
 def main() -> None:
     if len(sys.argv) < 2 or sys.argv[1] not in COMMANDS:
         sys.exit(__doc__)
+    command = sys.argv[1]
+    if not (ROOT / NEEDS[command]).exists():
+        sys.exit(f"`course.py {command}` needs {NEEDS[command]}, which is in the developers' "
+                 "repository, not here (the student edition).\nHere: `python3 course.py lab` "
+                 "opens the course, `python3 course.py validate` checks your assignments.")
     ensure_environment()
-    COMMANDS[sys.argv[1]](sys.argv[2:])
+    COMMANDS[command](sys.argv[2:])
 
 
 if __name__ == "__main__":

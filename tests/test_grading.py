@@ -128,19 +128,63 @@ def test_failed_tests_carry_a_useful_message(graded):
     assert (course / "grades.csv").read_text().count("inverse-kinematics") == 7
 
 
-def test_student_edition_has_no_solutions_and_no_hidden_tests(course, tmp_path):
-    out = grading.student_edition(tmp_path / "student", course, release=False)
-    released = sorted(p.relative_to(out / "assignments").as_posix()
-                      for p in (out / "assignments").rglob("*.ipynb"))
+@pytest.fixture(scope="module")
+def edition(course, tmp_path_factory) -> Path:
+    return grading.student_edition(tmp_path_factory.mktemp("edition") / "student", course,
+                                   release=False)
+
+
+def test_student_edition_has_no_solutions_and_no_hidden_tests(edition):
+    out = edition
+    assignments = out / "notebooks" / "assignments"  # where `course.py lab` shows them
+    released = sorted(p.relative_to(assignments).as_posix() for p in assignments.rglob("*.ipynb"))
     assert released == [f"{n}/{n}.ipynb" for n in sorted(POINTS)]
     assert (out / "notebooks" / "00-start-here.ipynb").exists()
     assert (out / "robotlab" / "__init__.py").exists()
+    assert not any((out / name).exists() for name in ("tests", "course", "benchmarks"))
     text = "\n".join(p.read_text() for p in out.rglob("*.ipynb"))
     leaked = ("np.arctan2(branch * np.sqrt(max(0.0", "predicted = (2.0, 7.0)",
               "rng = np.random.default_rng(3)")
     for marker in (*grading.FORBIDDEN, *leaked):
         assert marker not in text
-    solutions = [c for p in (out / "assignments").rglob("*.ipynb")
+    solutions = [c for p in assignments.rglob("*.ipynb")
                  for c in json.loads(p.read_text())["cells"] if "raise NotImplementedError()"
                  in "".join(c["source"])]
     assert len(solutions) == 12  # every answer cell is a stub
+
+
+def test_student_edition_readme_is_for_students(edition):
+    readme = (edition / "README.md").read_text()
+    assert "student edition" in readme and "python3 course.py validate" in readme
+    for name in POINTS:  # every assignment is named, with its path
+        assert f"`{name}`" in readme
+    assert "notebooks/assignments/<name>/<name>.ipynb" in readme
+    for developer_only in ("course.py test", "course.py bench", "course/source", "autograde"):
+        assert developer_only not in readme
+
+
+def course_py(folder: Path, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(folder / "course.py"), *args], cwd=folder,
+                          capture_output=True, text=True, timeout=300)
+
+
+@pytest.mark.parametrize("command", ["test", "bench", "execute", "autograde"])
+def test_student_edition_refuses_developer_commands_clearly(edition, command):
+    result = course_py(edition, command)
+    assert result.returncode != 0
+    assert "developers' repository" in result.stderr and "course.py validate" in result.stderr
+    assert not (edition / ".venv").exists()  # refused before installing anything
+
+
+def test_validate_reports_what_does_not_pass(course):
+    name = "inverse-kinematics"
+    solved = course_py(ROOT, "validate", str(course / "source" / name / f"{name}.ipynb"))
+    assert solved.returncode == 0, solved.stdout + solved.stderr
+    assert solved.stdout.strip() == f"{name}.ipynb: every check passes"
+    blank = course_py(ROOT, "validate", str(course / "release" / name / f"{name}.ipynb"))
+    assert blank.returncode == 1, blank.stdout + blank.stderr
+    lines = blank.stdout.splitlines()
+    assert lines[0] == f"{name}.ipynb: 3 check(s) do not pass yet"
+    assert blank.stdout.count("still raises NotImplementedError") == 3
+    for function in ("theta2", "ik_2r", "theta3"):
+        assert f'"{function}" in globals()' in blank.stdout

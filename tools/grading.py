@@ -2,7 +2,8 @@
 
     python tools/grading.py student-edition [OUT]   build the student edition (default
                                                     build/student-edition): chapter notebooks,
-                                                    released assignments, robotlab; no solutions
+                                                    released assignments in notebooks/assignments,
+                                                    robotlab, a README for students; no solutions
     python tools/grading.py autograde SUBMISSIONS   grade SUBMISSIONS/<student>/<assignment>/,
                                                     print the scores, write course/grades.csv
                                                     and feedback in course/feedback/
@@ -51,10 +52,14 @@ def student_edition(out: Path, course: Path = COURSE, release: bool = True) -> P
         shutil.rmtree(out)
     ignore = shutil.ignore_patterns("__pycache__", ".ipynb_checkpoints", "*.egg-info")
     shutil.copytree(ROOT / "notebooks", out / "notebooks", ignore=ignore)
+    # Under notebooks/, so that `course.py lab` (JupyterLab on notebooks/) shows them.
+    shutil.copytree(course / "release", out / "notebooks" / "assignments", ignore=ignore)
     shutil.copytree(ROOT / "robotlab", out / "robotlab", ignore=ignore)
-    shutil.copytree(course / "release", out / "assignments", ignore=ignore)
-    for name in ("pyproject.toml", "environment.txt", "course.py", "README.md"):
+    (out / "tools").mkdir()
+    shutil.copy2(ROOT / "tools" / "validate.py", out / "tools" / "validate.py")
+    for name in ("pyproject.toml", "environment.txt", "course.py"):
         shutil.copy2(ROOT / name, out / name)
+    shutil.copy2(course / "README-students.md", out / "README.md")
     leaks = [f"{path.relative_to(out)}: {marker}"
              for path in out.rglob("*.ipynb") for marker in FORBIDDEN
              if marker in path.read_text(encoding="utf-8")]
