@@ -12,15 +12,13 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import socket
 import subprocess
 import sys
-import time
-import urllib.request
 from pathlib import Path
 
 import numpy as np
 import pytest
+from servers import free_port, wait_until_serving
 
 import robotlab as rl
 
@@ -41,12 +39,6 @@ if CHROMIUM is None:
 
 playwright_api = pytest.importorskip("playwright.sync_api")
 expect = playwright_api.expect
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @pytest.fixture(scope="module")
@@ -72,16 +64,11 @@ def lab(tmp_path_factory):
          "--JupyterNotebookApp.expose_app_in_browser=True"],
         env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     url = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        try:
-            urllib.request.urlopen(f"{url}/api/status?token={TOKEN}", timeout=1)
-            break
-        except OSError:
-            time.sleep(0.3)
-    else:
+    try:
+        wait_until_serving(f"{url}/api/status?token={TOKEN}", server)
+    except AssertionError:
         server.terminate()
-        pytest.fail("JupyterLab did not start within 60 s")
+        raise
     yield url
     server.terminate()
     server.wait(timeout=20)

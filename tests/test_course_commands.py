@@ -6,21 +6,15 @@ from __future__ import annotations
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
-import time
 import urllib.request
 from pathlib import Path
 
+from servers import free_port, wait_until_serving
+
 ROOT = Path(__file__).resolve().parent.parent
 TOKEN = "robotlab-course-command-test"
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def get_json(url: str):
@@ -37,15 +31,7 @@ def test_course_lab_serves_the_notebooks():
         start_new_session=True)  # course.py runs jupyter as a child: stop the whole group
     url = f"http://127.0.0.1:{port}/api"
     try:
-        deadline = time.monotonic() + 90
-        while True:
-            assert server.poll() is None, f"course.py lab exited:\n{server.stderr.read()[-2000:]}"
-            try:
-                get_json(f"{url}/status?token={TOKEN}")
-                break
-            except OSError:
-                assert time.monotonic() < deadline, "JupyterLab did not answer within 90 s"
-                time.sleep(0.3)
+        wait_until_serving(f"{url}/status?token={TOKEN}", server)
         served = {item["name"] for item in get_json(f"{url}/contents?token={TOKEN}")["content"]}
         on_disk = {p.name for p in (ROOT / "notebooks").glob("*.ipynb")}
         assert on_disk and on_disk <= served
