@@ -70,11 +70,19 @@ def tool_env() -> dict:
     return env
 
 
+def lab_env() -> dict:
+    """The tools' environment plus the course's server settings (jupyter-config/)."""
+    env = tool_env()
+    env["JUPYTER_CONFIG_PATH"] = os.pathsep.join(
+        p for p in (str(ROOT / "jupyter-config"), env.get("JUPYTER_CONFIG_PATH")) if p)
+    return env
+
+
 def lab(args: list[str]) -> None:
     # Jupyter refuses to start as root unless told; in a container root is the only user.
     as_root = ["--allow-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
     run([PYTHON, "-m", "jupyter", "lab", "--notebook-dir", ROOT / "notebooks", *as_root,
-         *args], env=tool_env())
+         *args], env=lab_env())
 
 
 def test(args: list[str]) -> None:

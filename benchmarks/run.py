@@ -1,11 +1,13 @@
 """Benchmarks of robotlab against the simple numpy way and, where installed, Robotics Toolbox.
 
-    python3 course.py bench [--repeat N] [--json PATH] [--no-notebooks]
+    python3 course.py bench [--repeat N] [--json PATH] [--no-notebooks] [--no-browser]
 
 Each figure is the median over ``repeat`` timed runs in this process (a run of a fast case
 loops enough times to last about a millisecond). The table is printed and saved as JSON
 (default ``benchmarks/results/latest.json``). The peer, Robotics Toolbox for Python, is
 installed by ``pip install -r benchmarks/requirements.txt``; without it its column is empty.
+Where Chromium is installed, one row times the whole round trip a lecturer sees: a slider of
+``teach`` nudged in JupyterLab until its new picture is in the page.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import importlib.util
 import json
 import platform
 import statistics
+import sys
 import tempfile
 import time
 from collections.abc import Callable
@@ -30,6 +33,8 @@ from robotlab.report_code import ma_trans
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = Path(__file__).resolve().parent / "results" / "latest.json"
+sys.path.insert(0, str(ROOT / "tools"))
+import jupyter_browser  # noqa: E402
 
 
 def numpy_loop_fk(Q):  # noqa: N803
@@ -111,7 +116,7 @@ def auto_success(arm, poses, psi) -> float:
     return float(np.mean(np.all(np.isclose(arm.fk(q), poses, atol=1e-9), axis=(1, 2))))
 
 
-def rows_for(repeat: int, notebooks: bool) -> list[dict]:
+def rows_for(repeat: int, notebooks: bool, browser: bool = False) -> list[dict]:
     arm = rl.report_arm()
     peer = Peer()
     t = tr.report_times()
@@ -178,9 +183,52 @@ def rows_for(repeat: int, notebooks: bool) -> list[dict]:
     add("teach: one slider change (kernel side)",
         lambda: setattr(teach.sliders[1], "value", next(angles)), target=20e-3,
         n=max(3, repeat // 5))
+    if browser:
+        rows.extend(browser_rows(max(5, repeat)))
     if notebooks:
         rows.extend(notebook_rows())
     return rows
+
+
+# In the page: nudge a slider's handle with a key press, resolve with the milliseconds until the
+# image of the same widget (teach's HBox) has a new src.
+NUDGE = """(handle, key) => new Promise((resolve, reject) => {
+    const img = handle.closest('.widget-box.widget-hbox').querySelector('img');
+    const before = img.src;
+    const observer = new MutationObserver(() => {
+        if (img.src !== before) { observer.disconnect(); resolve(performance.now() - t0); }
+    });
+    observer.observe(img, {attributes: true, attributeFilter: ['src']});
+    setTimeout(() => { observer.disconnect(); reject(new Error('no new image within 5 s')); },
+               5000);
+    const t0 = performance.now();
+    handle.dispatchEvent(new KeyboardEvent('keydown', {key, bubbles: true}));
+})"""
+
+
+def browser_rows(presses: int) -> list[dict]:
+    """A slider of notebook 02's teach widget nudged in JupyterLab (headless Chromium): key
+    press to new picture in the page, through the kernel and back."""
+    if jupyter_browser.CHROMIUM is None or importlib.util.find_spec("playwright") is None:
+        print("browser round trip skipped: no Chromium or no Playwright", file=sys.stderr)
+        return []
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        with (jupyter_browser.lab_server(work) as url,
+              jupyter_browser.chromium(work / "profile") as context):
+            page = context.new_page()
+            panel = jupyter_browser.open_and_run(page, url, "02-forward-kinematics.ipynb")
+            handle = jupyter_browser.slider(panel, "θ2 [°]").locator(".noUi-handle")
+            handle.evaluate(NUDGE, "ArrowRight")  # warm up
+            times = [handle.evaluate(NUDGE, "ArrowLeft" if k % 2 else "ArrowRight") / 1e3
+                     for k in range(presses)]
+    return [{"case": "teach: key press -> new image (browser)",
+             "seconds": statistics.median(times), "numpy_loop_seconds": None,
+             "rtb_seconds": None, "target_seconds": 50e-3,
+             "met": statistics.median(times) <= 50e-3,
+             "note": f"JupyterLab in headless Chromium, {presses} presses: max "
+                     f"{max(times) * 1e3:.1f} ms (until the new PNG is in the page; painting "
+                     "follows at the next frame)"}]
 
 
 def notebook_rows() -> list[dict]:
@@ -228,8 +276,10 @@ def main(argv: list[str] | None = None) -> list[dict]:
     parser.add_argument("--repeat", type=int, default=50, help="timed runs per case")
     parser.add_argument("--json", type=Path, default=RESULTS, help="where to save the table")
     parser.add_argument("--no-notebooks", action="store_true", help="skip the notebook timings")
+    parser.add_argument("--no-browser", action="store_true",
+                        help="skip the slider round trip in JupyterLab (needs Chromium)")
     args = parser.parse_args(argv)
-    rows = rows_for(args.repeat, notebooks=not args.no_notebooks)
+    rows = rows_for(args.repeat, notebooks=not args.no_notebooks, browser=not args.no_browser)
     print(format_table(rows))
     args.json.parent.mkdir(parents=True, exist_ok=True)
     meta = {"python": platform.python_version(), "numpy": np.__version__,

@@ -9,26 +9,20 @@ under CI (CI=true), where it must run.
 
 from __future__ import annotations
 
-import json
 import os
-import shutil
-import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
-from servers import free_port, wait_until_serving
 
 import robotlab as rl
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))
+from jupyter_browser import CHROMIUM, chromium, lab_server, open_and_run, slider  # noqa: E402
+
 ARTIFACTS = ROOT / "tests" / "browser-artifacts"
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                  "--no-first-run", "--disable-background-networking",
-                  "--disable-component-update", "--disable-sync"]
-TOKEN = "robotlab-browser-test"
 
 if CHROMIUM is None:
     if os.environ.get("CI"):
@@ -39,50 +33,20 @@ if CHROMIUM is None:
 
 playwright_api = pytest.importorskip("playwright.sync_api")
 expect = playwright_api.expect
+FRONTENDS = ("jupyterlab", "notebook7")
 
 
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
     """A JupyterLab server on a copy of the notebooks; yields its base URL."""
-    work = tmp_path_factory.mktemp("lab")
-    shutil.copytree(ROOT / "notebooks", work / "notebooks")
-    settings = work / "settings" / "@jupyterlab" / "apputils-extension"
-    settings.mkdir(parents=True)
-    (settings / "notification.jupyterlab-settings").write_text(
-        json.dumps({"fetchNews": "false", "checkForUpdates": False}))
-    notebook_settings = work / "settings" / "@jupyterlab" / "notebook-extension"
-    notebook_settings.mkdir(parents=True)  # every cell in the DOM, not only those in view
-    (notebook_settings / "tracker.jupyterlab-settings").write_text(
-        json.dumps({"windowingMode": "none"}))
-    port = free_port()
-    env = dict(os.environ, JUPYTERLAB_SETTINGS_DIR=str(work / "settings"),
-               JUPYTERLAB_WORKSPACES_DIR=str(work / "workspaces"), JUPYTER_PLATFORM_DIRS="1")
-    server = subprocess.Popen(
-        [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--allow-root",
-         f"--port={port}", "--ip=127.0.0.1", f"--IdentityProvider.token={TOKEN}",
-         f"--ServerApp.root_dir={work / 'notebooks'}", "--expose-app-in-browser",
-         "--JupyterNotebookApp.expose_app_in_browser=True"],
-        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    url = f"http://127.0.0.1:{port}"
-    try:
-        wait_until_serving(f"{url}/api/status?token={TOKEN}", server)
-    except AssertionError:
-        server.terminate()
-        raise
-    yield url
-    server.terminate()
-    server.wait(timeout=20)
+    with lab_server(tmp_path_factory.mktemp("lab")) as url:
+        yield url
 
 
 @pytest.fixture(scope="module")
 def browser_context(tmp_path_factory):
-    profile = tmp_path_factory.mktemp("chromium-profile")
-    with playwright_api.sync_playwright() as p:
-        context = p.chromium.launch_persistent_context(
-            str(profile), executable_path=CHROMIUM, headless=True, args=CHROMIUM_FLAGS,
-            viewport={"width": 1400, "height": 1000})
+    with chromium(tmp_path_factory.mktemp("chromium-profile")) as context:
         yield context
-        context.close()
 
 
 @pytest.fixture
@@ -93,35 +57,6 @@ def page(browser_context, request):
     failed = getattr(request.node, "rep_call", None) is not None and request.node.rep_call.failed
     page.screenshot(path=str(ARTIFACTS / f"{request.node.name}{'-FAILED' if failed else ''}.png"))
     page.close()
-
-
-FRONTENDS = {"jupyterlab": "lab/tree", "notebook7": "notebooks"}
-
-
-def open_and_run(page, lab: str, notebook: str, frontend: str = "jupyterlab"):
-    """Open a notebook in JupyterLab or Notebook 7, run all cells (the command resolves when
-    they have run)."""
-    page.goto(f"{lab}/{FRONTENDS[frontend]}/{notebook}?token={TOKEN}")
-    current = "window.jupyterapp.shell.currentWidget"
-    page.wait_for_function(
-        f"(path) => window.jupyterapp && {current} && {current}.context"
-        f" && {current}.context.path === path && {current}.sessionContext.session"
-        f" && {current}.sessionContext.session.kernel"
-        f" && {current}.sessionContext.session.kernel.status === 'idle'",
-        arg=notebook, timeout=90_000)
-    ran = page.evaluate("async () => await window.jupyterapp.commands.execute("
-                        "'notebook:run-all-cells')")
-    assert ran is not False, f"{notebook}: a cell failed when run in the browser"
-    page.wait_for_function(f"() => {current}.sessionContext.session.kernel.status === 'idle'",
-                           timeout=180_000)
-    return page.locator(".jp-NotebookPanel:visible")
-
-
-def slider(panel, label: str):
-    row = panel.locator(".widget-hslider", has=panel.page.locator(".widget-label",
-                                                                  has_text=label)).first
-    row.scroll_into_view_if_needed()
-    return row
 
 
 def drag(row, dx: float) -> float:
@@ -142,7 +77,7 @@ def press(row, key: str, times: int):
         handle.press(key)
 
 
-@pytest.mark.parametrize("frontend", sorted(FRONTENDS))
+@pytest.mark.parametrize("frontend", FRONTENDS)
 def test_teach_slider_moves_the_arm(page, lab, frontend):
     panel = open_and_run(page, lab, "02-forward-kinematics.ipynb", frontend)
     theta1 = slider(panel, "θ1 [°]")

@@ -1,5 +1,6 @@
 """The README's first command, ``python3 course.py lab``, starts JupyterLab on notebooks/
-(as root too, as in a container) and serves the chapter notebooks."""
+(as root too, as in a container) with the course's server settings, and serves the chapter
+notebooks."""
 
 from __future__ import annotations
 
@@ -11,9 +12,10 @@ import sys
 import urllib.request
 from pathlib import Path
 
-from servers import free_port, wait_until_serving
-
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))
+from jupyter_browser import free_port, wait_until_serving  # noqa: E402
+
 TOKEN = "robotlab-course-command-test"
 
 
@@ -41,3 +43,11 @@ def test_course_lab_serves_the_notebooks():
     finally:
         os.killpg(server.pid, signal.SIGTERM)
         server.wait(timeout=30)
+
+
+def test_course_lab_uses_the_course_server_settings():
+    result = subprocess.run([sys.executable, str(ROOT / "course.py"), "lab", "--show-config"],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    # jupyter-config/jupyter_server_config.py: kernel websockets without Nagle's delay
+    assert "kernel_websocket_connection_class = <class 'NoDelayConnection'>" in result.stdout

@@ -141,6 +141,7 @@ def test_student_edition_has_no_solutions_and_no_hidden_tests(edition):
     assert released == [f"{n}/{n}.ipynb" for n in sorted(POINTS)]
     assert (out / "notebooks" / "00-start-here.ipynb").exists()
     assert (out / "robotlab" / "__init__.py").exists()
+    assert (out / "jupyter-config" / "jupyter_server_config.py").exists()  # course.py lab's
     assert not any((out / name).exists() for name in ("tests", "course", "benchmarks"))
     text = "\n".join(p.read_text() for p in out.rglob("*.ipynb"))
     leaked = ("np.arctan2(branch * np.sqrt(max(0.0", "predicted = (2.0, 7.0)",

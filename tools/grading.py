@@ -55,6 +55,7 @@ def student_edition(out: Path, course: Path = COURSE, release: bool = True) -> P
     # Under notebooks/, so that `course.py lab` (JupyterLab on notebooks/) shows them.
     shutil.copytree(course / "release", out / "notebooks" / "assignments", ignore=ignore)
     shutil.copytree(ROOT / "robotlab", out / "robotlab", ignore=ignore)
+    shutil.copytree(ROOT / "jupyter-config", out / "jupyter-config", ignore=ignore)
     (out / "tools").mkdir()
     shutil.copy2(ROOT / "tools" / "validate.py", out / "tools" / "validate.py")
     for name in ("pyproject.toml", "environment.txt", "course.py"):
