@@ -34,6 +34,7 @@ from robotlab.report_code import ma_trans
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = Path(__file__).resolve().parent / "results" / "latest.json"
 sys.path.insert(0, str(ROOT / "tools"))
+import execute_notebooks  # noqa: E402
 import jupyter_browser  # noqa: E402
 
 
@@ -233,16 +234,13 @@ def browser_rows(presses: int) -> list[dict]:
 
 def notebook_rows() -> list[dict]:
     """Execution time of each chapter notebook, on a copy, in a fresh kernel."""
-    spec = importlib.util.spec_from_file_location("execute_notebooks",
-                                                  ROOT / "tools" / "execute_notebooks.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
             copy = Path(tmp) / path.name
             copy.write_bytes(path.read_bytes())
-            rows.append({"case": f"notebook {path.stem}", "seconds": module.execute(copy),
+            seconds = execute_notebooks.execute(copy)
+            rows.append({"case": f"notebook {path.stem}", "seconds": seconds,
                          "numpy_loop_seconds": None, "rtb_seconds": None,
                          "target_seconds": None, "met": None, "note": ""})
     return rows
