@@ -41,7 +41,9 @@ class FigureView:
         self.figure = Figure(figsize=figsize, dpi=DPI, layout="constrained")
         FigureCanvasAgg(self.figure)
         self.axes = self.figure.subplots(1, ncols, width_ratios=width_ratios, squeeze=False)[0]
-        self.image = widgets.Image(format="png")
+        # Shown at its own pixel size (the widgets' CSS caps it at the cell's width), not
+        # stretched to the width of the output area.
+        self.image = widgets.Image(format="png", width=round(figsize[0] * DPI))
         self._moving: list = []
         self._background = None
         self.png = b""
@@ -90,9 +92,20 @@ class Explorer:
         return bundle
 
 
+def _joint_name(arm: SerialArm, i: int) -> str:
+    return str(arm.variables[i]).replace("theta", "θ")
+
+
+def _joint_text(arm: SerialArm, i: int, value: float, degree_digits: int = 0) -> str:
+    """'θ1 = 20°' or 'd4 = 3.00 m' for joint i at value (radians or length)."""
+    if arm.dh.kinds[i] == "R":
+        return f"{_joint_name(arm, i)} = {np.degrees(value):.{degree_digits}f}°"
+    return f"{_joint_name(arm, i)} = {value:.2f} {plotting.LENGTH_UNIT}"
+
+
 def _joint_slider(arm: SerialArm, i: int, value: float, reach: float) -> widgets.FloatSlider:
     joint = arm.dh.joints[i]
-    name = str(arm.variables[i]).replace("theta", "θ")
+    name = _joint_name(arm, i)
     if joint.kind == "revolute":
         low, high = np.degrees(joint.limits) if joint.limits else (-180.0, 180.0)
         return widgets.FloatSlider(value=np.degrees(value), min=low, max=high, step=1.0,
@@ -176,10 +189,7 @@ class Teach(Explorer):
             f"<b>⁰T<sub>tool</sub></b>{_matrix_html(self.T)}")
 
     def summary(self) -> str:
-        values = ", ".join(
-            f"{s.description.split(' ')[0]} = {s.value:.{0 if k == 'R' else 2}f}"
-            f"{'°' if k == 'R' else ' ' + plotting.LENGTH_UNIT}"
-            for s, k in zip(self.sliders, self.arm.dh.kinds, strict=True))
+        values = ", ".join(_joint_text(self.arm, i, v) for i, v in enumerate(self.q))
         x, y, z = self.T[:3, 3] + 0.0
         return f"teach({self.arm.name}): {values}; tool at ({x:.4f}, {y:.4f}, {z:.4f})"
 
@@ -379,7 +389,9 @@ class Player(Explorer):
                                         description="sample", continuous_update=True)
         widgets.jslink((self.play, "value"), (self.slider, "value"))
         self.slider.observe(self._changed, names="value")
-        self.widget = widgets.VBox([self.view.image, widgets.HBox([self.play, self.slider])])
+        self.readout = widgets.HTML()
+        self.widget = widgets.VBox([self.view.image, widgets.HBox([self.play, self.slider]),
+                                    self.readout])
         self.update()
 
     def _changed(self, _change) -> None:
@@ -391,6 +403,12 @@ class Player(Explorer):
         self.trace.set_data(self.tool[: i + 1, 0], self.tool[: i + 1, 1])
         self.title.set_text(f"t = {self.t[i]:.2f} s")
         self.view.render()
+        x, y = self.tool[i] + 0.0
+        joints = ", ".join(_joint_text(self.arm, k, v, degree_digits=1)
+                           for k, v in enumerate(self.Q[i]))
+        self.readout.value = (
+            f"t = <span class='player-time'>{self.t[i]:.2f}</span> s: {joints}; tool at "
+            f"<span class='player-tool'>({x:.4f}, {y:.4f})</span> {plotting.LENGTH_UNIT}")
 
     def summary(self) -> str:
         i = self.slider.value

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 import robotlab as rl
+from robotlab import trajectory as tr
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
@@ -112,3 +113,39 @@ def test_ik_explorer_follows_the_target(page, lab):
     unreachable = panel.locator(".ik-unreachable").first
     expect(unreachable).to_be_visible(timeout=60_000)
     expect(unreachable.locator("xpath=..")).to_contain_text("from the base")
+
+
+def test_statics_explorer_follows_the_force(page, lab):
+    panel = open_and_run(page, lab, "06-statics.ipynb")
+    press(slider(panel, "fx [N]"), "ArrowRight", 4)  # 0.5 N a step: fx 0 -> 2
+    arm = rl.report_arm()
+    q = np.array([np.radians(20), np.radians(40), np.radians(-30), 3.0, np.radians(50)])
+
+    def shown(loads):
+        return ", ".join(f"l{i + 1} = {v + 0.0:.3f}" for i, v in enumerate(loads))
+
+    loads = panel.locator(".joint-loads").first
+    expect(loads).to_have_text(shown(arm.joint_loads(q, [2, 10, 0], frame="base")),
+                               timeout=60_000)
+    panel.locator(".widget-toggle-buttons button", has_text="tool").first.click()
+    expect(loads).to_have_text(shown(arm.joint_loads(q, [2, 10, 0], frame="tool")),
+                               timeout=60_000)
+
+
+def test_player_plays_the_program(page, lab):
+    panel = open_and_run(page, lab, "03-joint-trajectories.ipynb")
+    play = panel.locator(".widget-play").first
+    play.scroll_into_view_if_needed()
+    sample = panel.locator(".widget-hslider", has=page.locator(".widget-label",
+                                                               has_text="sample")).first
+    readout = sample.locator(".widget-readout")
+    toggle = play.locator("button").first  # play; while playing, the same button pauses
+    toggle.click()
+    expect(readout).not_to_have_text("0", timeout=60_000)
+    toggle.click()
+    i = int(readout.inner_text())  # the last sample played (the Play widget runs in the page)
+    assert i > 0
+    t = tr.report_times()
+    x, y = rl.report_arm().fk(tr.report_program().positions(t)[i])[:2, 3] + 0.0
+    expect(panel.locator(".player-time").first).to_have_text(f"{t[i]:.2f}", timeout=60_000)
+    expect(panel.locator(".player-tool").first).to_have_text(f"({x:.4f}, {y:.4f})")

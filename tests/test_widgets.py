@@ -94,5 +94,11 @@ def test_player_follows_the_trajectory():
     np.testing.assert_allclose(play.drawing.tool.get_xydata()[0], [13, -1], atol=1e-12)
     assert play.title.get_text() == "t = 10.00 s"
     assert len(play.trace.get_xdata()) == 1001
+    # The report's program at 10 s: theta2 = 90 deg, d4 = 5, the rest 0. By hand: frame 3 at
+    # (8, 8) with x3 = y0; the tool is L4 + L5 = 9 back along x3 and d4 = 5 along -y3 = +x0:
+    # (8 + 5, 8 - 9) = (13, -1).
+    assert play.readout.value == (
+        "t = <span class='player-time'>10.00</span> s: θ1 = 0.0°, θ2 = 90.0°, θ3 = 0.0°, "
+        "d4 = 5.00 m, θ5 = 0.0°; tool at <span class='player-tool'>(13.0000, -1.0000)</span> m")
     with pytest.raises(ValueError, match="t has 3 samples but Q has 2"):
         w.player(arm, [0, 1, 2], Q[:2])
