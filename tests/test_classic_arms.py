@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import sympy as sp
 from hypothesis import given
+from hypothesis import strategies as st
 from strategies import joint_values
 
 import robotlab as rl
@@ -115,3 +116,20 @@ def test_report_jacobian_symbolic_equals_numeric_and_hand_form():
         values = dict(zip(arm.variables, q, strict=True))
         np.testing.assert_allclose(np.array(J.subs(values), dtype=float), arm.jacobian(q),
                                    atol=1e-12)
+
+
+@given(st.floats(-np.pi, np.pi), st.floats(-np.pi, np.pi), st.sampled_from([0.0, np.pi]),
+       st.sampled_from([0.0, np.pi]))
+def test_report_arm_is_singular_exactly_where_the_minors_say(t1, t5, t2, t3):
+    """Hand analysis (notebook 02): the planar rows (x, y, psi) of J lose rank iff
+    sin t2 = sin t3 = 0 and d4 = 0 -- links 1, 2 and x3 on one line, the slide retracted."""
+    arm = rl.report_arm()
+
+    def smallest_singular_value(q):
+        return np.linalg.svd(arm.jacobian(q)[[0, 1, 5]], compute_uv=False)[-1]
+
+    assert smallest_singular_value([t1, t2, t3, 0.0, t5]) < 1e-12
+    for joint, nudge in ((1, 0.05), (2, 0.05), (3, 0.05)):  # leave the set: rank 3 again
+        q = np.array([t1, t2, t3, 0.0, t5])
+        q[joint] += nudge
+        assert smallest_singular_value(q) > 1e-3
