@@ -4,6 +4,7 @@ student edition holds no solution and no hidden test."""
 
 from __future__ import annotations
 
+import copy
 import importlib.util
 import json
 import shutil
@@ -95,21 +96,56 @@ def graded(course, tmp_path_factory):
     cell = answer_cells(nb)["ik-2r"]
     cell.source = cell.source.replace("def ik_2r(", "def ik_two_r(")
     cases["renamed"] = nb
+    nb = submission(course, name, "source")
+    answer = answer_cells(nb)["theta2"]
+    pasted = copy.deepcopy(answer)  # copy-pasted in Jupyter: a new cell id, the same metadata
+    pasted.id = "pasted-copy"
+    nb.cells.insert(nb.cells.index(answer) + 1, pasted)
+    cases["duplicated-cell"] = nb
+    nb = submission(course, name, "source")
+    del answer_cells(nb)["theta2"].metadata["nbgrader"]["grade_id"]  # nbgrader fails on it
+    cases["broken-metadata"] = nb
     folder = tmp_path_factory.mktemp("submissions")
     for student, nb in cases.items():
         (folder / student / name).mkdir(parents=True)
         nbformat.write(nb, folder / student / name / f"{name}.ipynb")
-    scores = grading.autograde(folder, course, release=False)
-    return course, {student: scores[(student, name)][0] for student in cases}
+    # Files, not notebooks: a second download, a file cut short, an empty upload.
+    for student in ("renamed-file", "corrupted", "no-notebook"):
+        (folder / student / name).mkdir(parents=True)
+    nbformat.write(submission(course, name, "source"),
+                   folder / "renamed-file" / name / f"{name} (1).ipynb")
+    text = nbformat.writes(submission(course, name, "source"))
+    (folder / "corrupted" / name / f"{name}.ipynb").write_text(text[: len(text) // 2])
+    grades = grading.autograde(folder, course, release=False)
+    return course, {student: grades[(student, name)] for student in
+                    [*cases, "renamed-file", "corrupted", "no-notebook"]}
 
 
 @pytest.mark.parametrize(("student", "points"), [
     ("solved", 10), ("blank", 0), ("raises", 7), ("loops", 7), ("deleted-test", 10),
-    ("edited-tests", 0), ("renamed", 7),
+    ("edited-tests", 0), ("renamed", 7), ("renamed-file", 10), ("corrupted", 0),
+    ("no-notebook", 0), ("duplicated-cell", 10), ("broken-metadata", 0),
 ])
 def test_autograde_gives_the_right_points(graded, student, points):
-    _, scores = graded
-    assert scores[student] == points, scores
+    _, grades = graded
+    assert grades[student].score == points, grades
+    assert grades[student].max_score == 10
+
+
+def test_files_that_are_not_the_notebook_are_graded_or_explained(graded):
+    """A misnamed notebook is graded in its place; an unreadable file or an empty folder scores
+    0 with the reason, and the rest of the class is graded (the run above did not stop)."""
+    _, grades = graded
+    assert grades["renamed-file"].note == (
+        "graded 'inverse-kinematics (1).ipynb' as inverse-kinematics.ipynb")
+    assert grades["corrupted"].note.startswith(
+        "not graded: inverse-kinematics.ipynb is not a readable notebook")
+    assert grades["no-notebook"].note == (
+        "not graded: no notebook in the folder (expected inverse-kinematics.ipynb)")
+    assert grades["duplicated-cell"].note == "copies of cell theta2 run as ordinary cells"
+    assert grades["broken-metadata"].note == (
+        "not graded: nbgrader failed on it (course/autograde-inverse-kinematics.log)")
+    assert all(grades[s].note == "" for s in ("solved", "blank", "loops", "renamed"))
 
 
 def test_failed_tests_carry_a_useful_message(graded):
@@ -125,7 +161,8 @@ def test_failed_tests_carry_a_useful_message(graded):
                for cell in looped.cells if cell.cell_type == "code" for out in cell.outputs)
     feedback = course / "feedback" / "renamed" / "inverse-kinematics" / "inverse-kinematics.html"
     assert "define ik_2r" in feedback.read_text()
-    assert (course / "grades.csv").read_text().count("inverse-kinematics") == 7
+    # Every submission has its row, the ungraded ones with 0.
+    assert (course / "grades.csv").read_text().count("inverse-kinematics") == 12
 
 
 @pytest.fixture(scope="module")

@@ -11,12 +11,15 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import subprocess
 import sys
+import warnings
 from datetime import datetime
 from pathlib import Path
+from typing import NamedTuple
 
 ROOT = Path(__file__).resolve().parent.parent
 COURSE = ROOT / "course"
@@ -27,12 +30,22 @@ def assignments(course: Path = COURSE) -> list[str]:
     return sorted(p.name for p in (course / "source").iterdir() if p.is_dir())
 
 
-def nbgrader(course: Path, *args: str) -> subprocess.CompletedProcess:
+class Grade(NamedTuple):
+    """One submission's result; ``note`` says what was unusual (a renamed file, why it was not
+    graded), empty otherwise."""
+
+    score: float
+    max_score: float
+    note: str = ""
+
+
+def nbgrader(course: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """Run an nbgrader command in the course folder; with ``check``, stop if it fails."""
     # nbgrader runs the `alembic` command of its own environment to set up the gradebook.
     path = f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"
     result = subprocess.run([sys.executable, "-m", "nbgrader", *args], cwd=course,
                             capture_output=True, text=True, env=dict(os.environ, PATH=path))
-    if result.returncode:
+    if check and result.returncode:
         sys.exit(f"nbgrader {' '.join(args)} failed:\n{result.stdout}\n{result.stderr}")
     return result
 
@@ -69,38 +82,103 @@ def student_edition(out: Path, course: Path = COURSE, release: bool = True) -> P
     return out
 
 
+def submitted_notebook(folder: Path, assignment: str):
+    """The notebook to grade in a submission folder and a note, or (None, why not).
+
+    The notebook should be ``<assignment>.ipynb``; a single notebook of another name (a
+    download renamed "inverse-kinematics (1).ipynb") is graded in its place. Copies of a graded
+    cell (a student duplicated a cell to try something) would make nbgrader fail on the whole
+    notebook: the copies are kept, and run, as ordinary cells. Each such repair is in the note.
+    """
+    import nbformat
+
+    expected = folder / f"{assignment}.ipynb"
+    found = sorted(folder.glob("*.ipynb"))
+    notes = []
+    if expected.exists():
+        path = expected
+    elif len(found) == 1:
+        path = found[0]
+        notes.append(f"graded {path.name!r} as {expected.name}")
+    elif not found:
+        return None, f"not graded: no notebook in the folder (expected {expected.name})"
+    else:
+        names = ", ".join(repr(p.name) for p in found)
+        return None, f"not graded: {len(found)} notebooks ({names}), none named {expected.name}"
+    try:
+        with warnings.catch_warnings():  # duplicate cell ids are repaired, quietly
+            warnings.simplefilter("ignore")
+            nb = nbformat.read(path, as_version=4)
+            nbformat.validate(nb)
+    except Exception as error:  # any unreadable file is reported, not raised
+        reason = str(error).strip().splitlines()[0][:120]
+        return None, f"not graded: {path.name} is not a readable notebook ({reason})"
+    seen, copies = set(), []
+    for cell in nb.cells:
+        grade_id = cell.metadata.get("nbgrader", {}).get("grade_id")
+        if grade_id in seen:
+            del cell.metadata["nbgrader"]
+            copies.append(grade_id)
+        elif grade_id:
+            seen.add(grade_id)
+    if copies:
+        notes.append(f"copies of cell {', '.join(dict.fromkeys(copies))} run as ordinary cells")
+    return nb, "; ".join(notes)
+
+
 def autograde(submissions: Path, course: Path = COURSE,
-              release: bool = True) -> dict[tuple[str, str], tuple[float, float]]:
-    """Grade every <student>/<assignment>/ folder of ``submissions``; return (score, max) per
-    (student, assignment). ``release=False``: the assignments are already generated."""
-    from nbgrader.api import Gradebook
+              release: bool = True) -> dict[tuple[str, str], Grade]:
+    """Grade every <student>/<assignment>/ folder of ``submissions``; return a
+    :class:`Grade` per (student, assignment). A submission that cannot be graded (no notebook,
+    an unreadable file, nbgrader failing on it) scores 0 with a note saying why, and the rest
+    of the class is graded as usual. ``release=False``: the assignments are already generated.
+    """
+    import nbformat
+    from nbgrader.api import Gradebook, MissingEntry
 
     if release:
         generate(course)
-    graded = set()
+    notes: dict[tuple[str, str], str] = {}
+    submitted: set[tuple[str, str]] = set()
     for folder in sorted(p for p in submissions.glob("*/*") if p.is_dir()):
         student, assignment = folder.parent.name, folder.name
         if assignment not in assignments(course):
             sys.exit(f"{folder}: no assignment named {assignment!r} "
                      f"(assignments: {', '.join(assignments(course))})")
+        for stage in ("submitted", "autograded", "feedback"):  # nothing left of an earlier run
+            shutil.rmtree(course / stage / student / assignment, ignore_errors=True)
+        nb, notes[(student, assignment)] = submitted_notebook(folder, assignment)
+        if nb is None:
+            continue
         target = course / "submitted" / student / assignment
-        if target.exists():
-            shutil.rmtree(target)
-        shutil.copytree(folder, target)
+        shutil.copytree(folder, target, ignore=shutil.ignore_patterns("*.ipynb", ".*"))
+        nbformat.write(nb, target / f"{assignment}.ipynb")
         if not (target / "timestamp.txt").exists():
             (target / "timestamp.txt").write_text(datetime.now().strftime("%Y-%m-%d %H:%M:%S"))
-        graded.add(assignment)
-    for assignment in sorted(graded):
-        nbgrader(course, "autograde", assignment, "--create", "--force")
-        nbgrader(course, "generate_feedback", assignment, "--force")
-    nbgrader(course, "export", "--to", str(course / "grades.csv"))
-    scores = {}
+        submitted.add((student, assignment))
+    for assignment in sorted({a for _, a in submitted}):
+        # nbgrader grades every student it can and fails at the end if one failed: go on.
+        run = nbgrader(course, "autograde", assignment, "--create", "--force", check=False)
+        (course / f"autograde-{assignment}.log").write_text(run.stdout + run.stderr)
+        nbgrader(course, "generate_feedback", assignment, "--force", check=False)
+    grades = {}
     with Gradebook(f"sqlite:///{course / 'gradebook.db'}") as gradebook:
-        for assignment in sorted(graded):
-            for submission in gradebook.assignment_submissions(assignment):
-                scores[(submission.student_id, assignment)] = (submission.score,
-                                                               submission.max_score)
-    return scores
+        for (student, assignment), note in notes.items():
+            gradebook.update_or_create_student(student)
+            max_score = gradebook.find_assignment(assignment).max_score
+            done = (course / "autograded" / student / assignment / f"{assignment}.ipynb").exists()
+            if (student, assignment) in submitted and done:
+                entry = gradebook.find_submission(assignment, student)
+                grades[(student, assignment)] = Grade(entry.score, entry.max_score, note)
+                continue
+            if (student, assignment) in submitted:
+                note = (f"not graded: nbgrader failed on it (course/autograde-{assignment}.log)"
+                        + (f"; {note}" if note else ""))
+            with contextlib.suppress(MissingEntry):  # a stale score of an earlier run
+                gradebook.remove_submission(assignment, student)
+            grades[(student, assignment)] = Grade(0.0, max_score, note)
+    nbgrader(course, "export", "--to", str(course / "grades.csv"))
+    return grades
 
 
 def main(args: list[str]) -> None:
@@ -112,10 +190,11 @@ def main(args: list[str]) -> None:
         return
     if len(args) < 2:
         sys.exit("autograde needs the folder of submissions: SUBMISSIONS/<student>/<assignment>/")
-    scores = autograde(Path(args[1]).resolve())
+    grades = autograde(Path(args[1]).resolve())
     print(f"{'student':20} {'assignment':22} score")
-    for (student, assignment), (score, max_score) in sorted(scores.items()):
-        print(f"{student:20} {assignment:22} {score:g} / {max_score:g}")
+    for (student, assignment), grade in sorted(grades.items()):
+        print(f"{student:20} {assignment:22} {grade.score:g} / {grade.max_score:g}"
+              + (f"   ({grade.note})" if grade.note else ""))
     print(f"grades: {COURSE / 'grades.csv'}; feedback: {COURSE / 'feedback'}")
 
 
