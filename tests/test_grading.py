@@ -7,6 +7,7 @@ from __future__ import annotations
 import copy
 import importlib.util
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -226,3 +227,14 @@ def test_validate_reports_what_does_not_pass(course):
     assert blank.stdout.count("still raises NotImplementedError") == 3
     for function in ("theta2", "ik_2r", "theta3"):
         assert f'"{function}" in globals()' in blank.stdout
+
+
+def test_student_edition_hides_nbgrader_instructor_tools(edition):
+    """JupyterLab reads jupyter-config/labconfig (course.py lab puts jupyter-config on
+    JUPYTER_CONFIG_PATH): formgrader, Create Assignment and the rest are off, Validate stays."""
+    env = dict(os.environ, JUPYTER_CONFIG_PATH=str(edition / "jupyter-config"))
+    listed = subprocess.run([sys.executable, "-m", "jupyter", "labextension", "list"], env=env,
+                            capture_output=True, text=True, timeout=120)
+    disabled = (listed.stdout + listed.stderr).split("Disabled extensions:")[1].split()
+    assert sorted(disabled) == sorted(grading.INSTRUCTOR_PLUGINS)
+    assert "@jupyter/nbgrader:validate-assignment" not in disabled

@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import shutil
 import subprocess
@@ -24,6 +25,11 @@ from typing import NamedTuple
 ROOT = Path(__file__).resolve().parent.parent
 COURSE = ROOT / "course"
 FORBIDDEN = ("BEGIN SOLUTION", "END SOLUTION", "BEGIN HIDDEN TESTS", "END HIDDEN TESTS")
+# nbgrader's JupyterLab parts for instructors (and for an exchange this course does not use),
+# off in the student edition; its Validate button stays.
+INSTRUCTOR_PLUGINS = ("@jupyter/nbgrader:formgrader", "@jupyter/nbgrader:create-assignment",
+                      "@jupyter/nbgrader:course-list", "@jupyter/nbgrader:assignment-list",
+                      "@jupyter/nbgrader:menu")
 
 
 def assignments(course: Path = COURSE) -> list[str]:
@@ -69,6 +75,10 @@ def student_edition(out: Path, course: Path = COURSE, release: bool = True) -> P
     shutil.copytree(course / "release", out / "notebooks" / "assignments", ignore=ignore)
     shutil.copytree(ROOT / "robotlab", out / "robotlab", ignore=ignore)
     shutil.copytree(ROOT / "jupyter-config", out / "jupyter-config", ignore=ignore)
+    labconfig = out / "jupyter-config" / "labconfig"
+    labconfig.mkdir()
+    (labconfig / "page_config.json").write_text(json.dumps(
+        {"disabledExtensions": dict.fromkeys(INSTRUCTOR_PLUGINS, True)}, indent=2))
     (out / "tools").mkdir()
     shutil.copy2(ROOT / "tools" / "validate.py", out / "tools" / "validate.py")
     for name in ("pyproject.toml", "environment.txt", "course.py"):
