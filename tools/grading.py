@@ -20,7 +20,10 @@ import sys
 import warnings
 from datetime import datetime
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
+
+if TYPE_CHECKING:
+    from nbformat import NotebookNode
 
 ROOT = Path(__file__).resolve().parent.parent
 COURSE = ROOT / "course"
@@ -92,7 +95,7 @@ def student_edition(out: Path, course: Path = COURSE, release: bool = True) -> P
     return out
 
 
-def submitted_notebook(folder: Path, assignment: str):
+def submitted_notebook(folder: Path, assignment: str) -> tuple[NotebookNode | None, str]:
     """The notebook to grade in a submission folder and a note, or (None, why not).
 
     The notebook should be ``<assignment>.ipynb``; a single notebook of another name (a
