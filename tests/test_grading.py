@@ -115,17 +115,19 @@ def graded(course, tmp_path_factory):
         (folder / student / name).mkdir(parents=True)
     nbformat.write(submission(course, name, "source"),
                    folder / "renamed-file" / name / f"{name} (1).ipynb")
+    (folder / "loose-notebook").mkdir()  # handed in without the assignment's folder
+    nbformat.write(submission(course, name, "source"), folder / "loose-notebook" / f"{name}.ipynb")
     text = nbformat.writes(submission(course, name, "source"))
     (folder / "corrupted" / name / f"{name}.ipynb").write_text(text[: len(text) // 2])
     grades = grading.autograde(folder, course, release=False)
     return course, {student: grades[(student, name)] for student in
-                    [*cases, "renamed-file", "corrupted", "no-notebook"]}
+                    [*cases, "renamed-file", "corrupted", "no-notebook", "loose-notebook"]}
 
 
 @pytest.mark.parametrize(("student", "points"), [
     ("solved", 10), ("blank", 0), ("raises", 7), ("loops", 7), ("deleted-test", 10),
     ("edited-tests", 0), ("renamed", 7), ("renamed-file", 10), ("corrupted", 0),
-    ("no-notebook", 0), ("duplicated-cell", 10), ("broken-metadata", 0),
+    ("no-notebook", 0), ("duplicated-cell", 10), ("broken-metadata", 0), ("loose-notebook", 10),
 ])
 def test_autograde_gives_the_right_points(graded, student, points):
     _, grades = graded
@@ -163,7 +165,7 @@ def test_failed_tests_carry_a_useful_message(graded):
     feedback = course / "feedback" / "renamed" / "inverse-kinematics" / "inverse-kinematics.html"
     assert "define ik_2r" in feedback.read_text()
     # Every submission has its row, the ungraded ones with 0.
-    assert (course / "grades.csv").read_text().count("inverse-kinematics") == 12
+    assert (course / "grades.csv").read_text().count("inverse-kinematics") == 13
 
 
 @pytest.fixture(scope="module")
@@ -238,3 +240,27 @@ def test_student_edition_hides_nbgrader_instructor_tools(edition):
     disabled = (listed.stdout + listed.stderr).split("Disabled extensions:")[1].split()
     assert sorted(disabled) == sorted(grading.INSTRUCTOR_PLUGINS)
     assert "@jupyter/nbgrader:validate-assignment" not in disabled
+
+
+def test_find_submissions_takes_both_layouts_and_names_the_rest(tmp_path):
+    known = ["dh-table", "statics"]
+    layout = ["ann/statics/statics.ipynb", "ann/statics/data.csv", "ben/dh-table.ipynb",
+              "ben/statics/statics.ipynb", "cid/statics-final/statics.ipynb", "cid/notes.ipynb",
+              "dan/statics.ipynb", "dan/statics/statics.ipynb", "readme.txt", ".DS_Store"]
+    for name in layout:
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_text("{}")
+    found, skipped = grading.find_submissions(tmp_path, known)
+    assert [(s, a, f.relative_to(tmp_path).as_posix()) for s, a, f in found] == [
+        ("ann", "statics", "ann/statics"),
+        ("ben", "dh-table", "ben"),  # a notebook handed in without its folder
+        ("ben", "statics", "ben/statics"),
+        ("dan", "statics", "dan/statics"),  # the folder wins over a loose copy
+    ]
+    assert skipped == [
+        "cid/notes.ipynb: not one of the assignments (dh-table, statics)",
+        "cid/statics-final: not one of the assignments (dh-table, statics)",
+        "readme.txt: a file, not a student's folder",
+    ]
+    with pytest.raises(SystemExit, match="no submissions in"):
+        grading.find_submissions(tmp_path / "empty", known)

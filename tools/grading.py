@@ -4,8 +4,9 @@
                                                     build/student-edition): chapter notebooks,
                                                     released assignments in notebooks/assignments,
                                                     robotlab, a README for students; no solutions
-    python tools/grading.py autograde SUBMISSIONS   grade SUBMISSIONS/<student>/<assignment>/,
-                                                    print the scores, write course/grades.csv
+    python tools/grading.py autograde SUBMISSIONS   grade SUBMISSIONS/<student>/<assignment>/
+                                                    (or <student>/<assignment>.ipynb), print the
+                                                    scores with notes, write course/grades.csv
                                                     and feedback in course/feedback/
 """
 
@@ -139,6 +140,39 @@ def submitted_notebook(folder: Path, assignment: str) -> tuple[NotebookNode | No
     return nb, "; ".join(notes)
 
 
+def find_submissions(submissions: Path,
+                     known: list[str]) -> tuple[list[tuple[str, str, Path]], list[str]]:
+    """(student, assignment, folder) for every submission under ``submissions``, and a line
+    for everything else found there.
+
+    A submission is SUBMISSIONS/<student>/<assignment>/ or, as students also hand in,
+    SUBMISSIONS/<student>/<assignment>.ipynb (then the folder is the student's own).
+
+    >>> find_submissions(Path("no/such/folder"), ["statics"])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    SystemExit: no submissions in no/such/folder: expected .../<student>/<assignment>/...
+    """
+    found, skipped = [], []
+    for student_dir in sorted(p for p in submissions.glob("*") if not p.name.startswith(".")):
+        student = student_dir.name
+        if not student_dir.is_dir():
+            skipped.append(f"{student}: a file, not a student's folder")
+            continue
+        for entry in sorted(p for p in student_dir.iterdir() if not p.name.startswith(".")):
+            if entry.is_dir() and entry.name in known:
+                found.append((student, entry.name, entry))
+            elif entry.suffix == ".ipynb" and entry.stem in known:
+                if not (student_dir / entry.stem).is_dir():
+                    found.append((student, entry.stem, student_dir))
+            elif entry.is_dir() or entry.suffix == ".ipynb":
+                skipped.append(f"{student}/{entry.name}: not one of the assignments "
+                               f"({', '.join(known)})")
+    if not found and not skipped:
+        sys.exit(f"no submissions in {submissions}: expected "
+                 f"{submissions}/<student>/<assignment>/<assignment>.ipynb")
+    return found, skipped
+
+
 def autograde(submissions: Path, course: Path = COURSE,
               release: bool = True) -> dict[tuple[str, str], Grade]:
     """Grade every <student>/<assignment>/ folder of ``submissions``; return a
@@ -151,20 +185,21 @@ def autograde(submissions: Path, course: Path = COURSE,
 
     if release:
         generate(course)
+    found, skipped = find_submissions(submissions, assignments(course))
+    for message in skipped:
+        print(f"skipped: {message}", file=sys.stderr)
     notes: dict[tuple[str, str], str] = {}
     submitted: set[tuple[str, str]] = set()
-    for folder in sorted(p for p in submissions.glob("*/*") if p.is_dir()):
-        student, assignment = folder.parent.name, folder.name
-        if assignment not in assignments(course):
-            sys.exit(f"{folder}: no assignment named {assignment!r} "
-                     f"(assignments: {', '.join(assignments(course))})")
+    for student, assignment, folder in found:
         for stage in ("submitted", "autograded", "feedback"):  # nothing left of an earlier run
             shutil.rmtree(course / stage / student / assignment, ignore_errors=True)
         nb, notes[(student, assignment)] = submitted_notebook(folder, assignment)
         if nb is None:
             continue
         target = course / "submitted" / student / assignment
-        shutil.copytree(folder, target, ignore=shutil.ignore_patterns("*.ipynb", ".*"))
+        if folder.name == assignment:  # the files beside the notebook go with it
+            shutil.copytree(folder, target, ignore=shutil.ignore_patterns("*.ipynb", ".*"))
+        target.mkdir(parents=True, exist_ok=True)
         nbformat.write(nb, target / f"{assignment}.ipynb")
         if not (target / "timestamp.txt").exists():
             (target / "timestamp.txt").write_text(datetime.now().strftime("%Y-%m-%d %H:%M:%S"))
