@@ -29,6 +29,23 @@ def joint_array(q, variables: Sequence) -> np.ndarray:
     return array
 
 
+def fixed_vector(values, names: Sequence[str], what: str) -> np.ndarray:
+    """``values`` as a finite float array with one entry per name, or a ValueError saying so.
+
+    >>> fixed_vector((0, 10, 0), ("fx", "fy", "fz"), "force")
+    array([ 0., 10.,  0.])
+    """
+    try:
+        array = np.asarray(values, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{what} must be numbers ({_names(names)}); got {values!r}") from exc
+    if array.shape != (len(names),):
+        raise ValueError(f"{what} needs {len(names)} values ({_names(names)}); got {values!r}")
+    if not np.isfinite(array).all():
+        raise ValueError(f"{what} must be finite; got {values!r}")
+    return array
+
+
 def _names(variables: Sequence) -> str:
     return ", ".join(map(str, variables))
 

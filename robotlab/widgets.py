@@ -29,7 +29,8 @@ from PIL import Image
 from . import plotting
 from .arm import SerialArm
 from .errors import UnreachableError
-from .ik import solve_ik
+from .ik import solve_ik, wrap
+from .validation import fixed_vector, joint_array
 
 DPI = 80
 
@@ -103,18 +104,37 @@ def _joint_text(arm: SerialArm, i: int, value: float, degree_digits: int = 0) ->
     return f"{_joint_name(arm, i)} = {value:.2f} {plotting.LENGTH_UNIT}"
 
 
+def _within(value: float, low: float, high: float, name: str, unit: str, why: str) -> float:
+    """``value`` for a slider over [low, high]; outside is an error (a slider would clamp it)."""
+    if not low - 1e-9 <= value <= high + 1e-9:
+        raise ValueError(f"{name} = {value:g}{unit} is outside {why} [{low:g}, {high:g}]{unit}")
+    return float(value)
+
+
 def _joint_slider(arm: SerialArm, i: int, value: float, reach: float) -> widgets.FloatSlider:
     joint = arm.dh.joints[i]
     name = _joint_name(arm, i)
     if joint.kind == "revolute":
-        low, high = np.degrees(joint.limits) if joint.limits else (-180.0, 180.0)
-        return widgets.FloatSlider(value=np.degrees(value), min=low, max=high, step=1.0,
+        if joint.limits:
+            low, high = np.degrees(joint.limits)
+            degrees = _within(np.degrees(value), low, high, name, "°", "its joint limits")
+        else:
+            low, high, degrees = -180.0, 180.0, float(np.degrees(wrap(value)))
+        return widgets.FloatSlider(value=degrees, min=low, max=high, step=1.0,
                                    description=f"{name} [°]", readout_format=".0f",
                                    continuous_update=True)
     low, high = joint.limits if joint.limits else (-np.ceil(reach), np.ceil(reach))
+    why = "its joint limits" if joint.limits else "the slider's range (the arm's reach)"
+    value = _within(value, low, high, name, f" {plotting.LENGTH_UNIT}", why)
     return widgets.FloatSlider(value=value, min=low, max=high, step=0.05,
                                description=f"{name} [{plotting.LENGTH_UNIT}]",
                                readout_format=".2f", continuous_update=True)
+
+
+def _slider_limit(default: float, values) -> float:
+    """A symmetric slider range: ``default``, widened to a multiple of 5 that holds values."""
+    needed = float(np.max(np.abs(values), initial=0.0))
+    return max(default, 5.0 * np.ceil(needed * 1.2 / 5.0))
 
 
 def _arm_extent(arm: SerialArm) -> float:
@@ -222,12 +242,13 @@ class IKExplorer(Explorer):
         plotting.set_limits(ax, extent)
         ax.set_title(f"IK: {arm.name}")
         self.view.moving([a for d in self.drawings for a in d.artists()] + [self.marker])
-        x, y, phi = target
-        limit = float(np.ceil(extent * 1.05))  # a whole number, so 0.1 steps land on round values
+        x, y, phi = fixed_vector(target, ("x", "y", "phi"), "target")
+        # Whole numbers, so 0.1 steps land on round values; widened for a target beyond reach.
+        limit = max(float(np.ceil(extent * 1.05)), _slider_limit(0.0, (x, y)))
         self.sliders = [
             widgets.FloatSlider(value=x, min=-limit, max=limit, step=0.1, description="x [m]"),
             widgets.FloatSlider(value=y, min=-limit, max=limit, step=0.1, description="y [m]"),
-            widgets.FloatSlider(value=np.degrees(phi), min=-180, max=180, step=1,
+            widgets.FloatSlider(value=float(np.degrees(wrap(phi))), min=-180, max=180, step=1,
                                 description="φ [°]", readout_format=".0f")]
         self.readout = widgets.HTML()
         for slider in self.sliders:
@@ -299,7 +320,10 @@ class StaticsExplorer(Explorer):
     """Tool force sliders; the joint loads as a bar chart and the force drawn at the tool."""
 
     def __init__(self, arm: SerialArm, q, force=(0.0, 10.0, 0.0), frame: str = "base"):
-        self.arm, self.q = arm, np.asarray(q, dtype=float)
+        self.arm, self.q = arm, joint_array(q, arm.variables)
+        force = fixed_vector(force, ("fx", "fy", "fz"), "force")
+        if frame not in ("base", "tool"):
+            raise ValueError(f"frame must be 'base' or 'tool'; got {frame!r}")
         extent = _arm_extent(arm)
         self.view = FigureView(figsize=(8.0, 4.2), ncols=2, width_ratios=[1, 1])
         ax_arm, ax_bar = self.view.axes
@@ -316,7 +340,9 @@ class StaticsExplorer(Explorer):
         ax_bar.set_title("joint loads")
         ax_bar.grid(True, axis="y", alpha=0.3)
         self.view.moving([*self.drawing.artists(), self.arrow, self.arrow_head, *self.bars])
-        self.sliders = [widgets.FloatSlider(value=float(v), min=-20, max=20, step=0.5,
+        self.force_limit = _slider_limit(20.0, force)
+        self.sliders = [widgets.FloatSlider(value=float(v), min=-self.force_limit,
+                                            max=self.force_limit, step=0.5,
                                             description=f"f{axis} [N]")
                         for v, axis in zip(force, "xyz", strict=True)]
         self.frame = widgets.ToggleButtons(options=["base", "tool"], value=frame,
@@ -338,7 +364,7 @@ class StaticsExplorer(Explorer):
         self.loads = self.arm.joint_loads(self.q, force, frame=self.frame.value)
         T = self.arm.fk(self.q)  # noqa: N806
         base_force = force if self.frame.value == "base" else T[:3, :3] @ force
-        tip = T[:2, 3] + self.scale * base_force[:2] / 20
+        tip = T[:2, 3] + self.scale * base_force[:2] / self.force_limit
         self.arrow.set_data([T[0, 3], tip[0]], [T[1, 3], tip[1]])
         self.arrow_head.set_data([tip[0]], [tip[1]])
         self.arrow_head.set_marker((3, 0, np.degrees(np.arctan2(*base_force[1::-1])) - 90))

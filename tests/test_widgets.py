@@ -102,3 +102,35 @@ def test_player_follows_the_trajectory():
         "d4 = 5.00 m, θ5 = 0.0°; tool at <span class='player-tool'>(13.0000, -1.0000)</span> m")
     with pytest.raises(ValueError, match="t has 3 samples but Q has 2"):
         w.player(arm, [0, 1, 2], Q[:2])
+
+
+@pytest.mark.parametrize(("make", "message"), [
+    (lambda arm: w.teach(arm, q=[0, 0, 0, 9, 0]),
+     r"d4 = 9 m is outside its joint limits \[0, 5\] m"),
+    (lambda arm: w.teach(arm, q=[0, 0]), "expected 5 joint values"),
+    (lambda arm: w.statics_explorer(arm, np.zeros(5), force=(1, 2)),
+     r"force needs 3 values \(fx, fy, fz\)"),
+    (lambda arm: w.statics_explorer(arm, np.zeros(5), frame="world"),
+     "frame must be 'base' or 'tool'"),
+    (lambda arm: w.ik_explorer(arm, target=(1, 2)), r"target needs 3 values \(x, y, phi\)"),
+    (lambda arm: w.ik_explorer(arm, target=(1, np.nan, 0)), "target must be finite"),
+])
+def test_widgets_refuse_bad_input_clearly(make, message):
+    with pytest.raises(ValueError, match=message):
+        make(rl.report_arm())
+
+
+def test_widgets_never_clamp_silently():
+    """A slider would clamp a value outside its range: unlimited angles are wrapped instead, and
+    force and target sliders widen to hold what was asked for."""
+    arm = rl.report_arm()
+    teach = w.teach(arm, q=[np.radians(200), 0, 0, 2, 0])
+    np.testing.assert_allclose(teach.sliders[0].value, -160)  # 200 deg is -160 deg
+    np.testing.assert_allclose(teach.T, arm.fk([np.radians(200), 0, 0, 2, 0]), atol=1e-12)
+    statics = w.statics_explorer(arm, np.zeros(5), force=(0, 50, 0))
+    assert statics.sliders[1].value == 50 and statics.sliders[1].max >= 50
+    np.testing.assert_allclose(statics.loads, arm.joint_loads(np.zeros(5), [0, 50, 0],
+                                                              frame="base"))
+    explorer = w.ik_explorer(arm, target=(40, 0, 0))
+    assert explorer.sliders[0].value == 40
+    assert "unreachable" in explorer.readout.value
