@@ -230,7 +230,9 @@ class IKExplorer(Explorer):
             self.closed_form = True
         except ValueError:
             self.closed_form = False
-        self.rest = np.zeros(max(arm.n - 3, 0)) if rest is None else np.asarray(rest, float)
+        after_frame3 = [str(v) for v in arm.variables[3:]]
+        self.rest = (np.zeros(len(after_frame3)) if rest is None else
+                     fixed_vector(rest, after_frame3, "rest (the joints after frame 3)"))
         extent = _arm_extent(arm)
         self.view = FigureView()
         ax = self.view.axes[0]

@@ -114,6 +114,8 @@ def test_player_follows_the_trajectory():
      "frame must be 'base' or 'tool'"),
     (lambda arm: w.ik_explorer(arm, target=(1, 2)), r"target needs 3 values \(x, y, phi\)"),
     (lambda arm: w.ik_explorer(arm, target=(1, np.nan, 0)), "target must be finite"),
+    (lambda arm: w.ik_explorer(arm, rest=[1.0]),
+     r"rest \(the joints after frame 3\) needs 2 values \(d4, theta5\)"),
 ])
 def test_widgets_refuse_bad_input_clearly(make, message):
     with pytest.raises(ValueError, match=message):
