@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import shutil
 import subprocess
 import sys
 import venv
@@ -50,11 +51,22 @@ def ensure_environment() -> None:
         return
     if not PYTHON.exists():
         print(f"Creating the course environment in {VENV} ...", flush=True)
-        venv.create(VENV, with_pip=True)
+        create_venv()
     print("Installing environment.txt (a few minutes on a fresh machine) ...", flush=True)
     run([PYTHON, "-m", "pip", "install", "--quiet", "--upgrade", "pip"])
     run([PYTHON, "-m", "pip", "install", "--quiet", "-r", ROOT / "environment.txt"])
     STAMP.write_text(wanted)
+
+
+def create_venv() -> None:
+    """``python3 -m venv .venv`` with pip; a clear message where the system lacks ensurepip."""
+    try:
+        venv.create(VENV, with_pip=True)
+    except (subprocess.CalledProcessError, OSError) as error:
+        shutil.rmtree(VENV, ignore_errors=True)  # a half-made .venv would fail the next run
+        sys.exit(f"Could not create {VENV} ({error}).\nThis Python cannot make virtual "
+                 "environments with pip. On Debian or Ubuntu: sudo apt install python3-venv "
+                 "(or python3.X-venv for your version), then run this command again.")
 
 
 def run(command: list, **kwargs) -> None:

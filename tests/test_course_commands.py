@@ -1,9 +1,10 @@
-"""The README's first command, ``python3 course.py lab``, starts JupyterLab on notebooks/
-(as root too, as in a container) with the course's server settings, and serves the chapter
-notebooks."""
+"""course.py on a fresh machine: the README's first command, ``python3 course.py lab``, starts
+JupyterLab on notebooks/ (as root too, as in a container) with the course's server settings and
+serves the chapter notebooks; a Python that cannot make a venv gets told what to install."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import signal
@@ -11,6 +12,8 @@ import subprocess
 import sys
 import urllib.request
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
@@ -51,3 +54,21 @@ def test_course_lab_uses_the_course_server_settings():
     assert result.returncode == 0, result.stderr
     # jupyter-config/jupyter_server_config.py: kernel websockets without Nagle's delay
     assert "kernel_websocket_connection_class = <class 'NoDelayConnection'>" in result.stdout
+
+
+def test_a_python_without_ensurepip_gets_told_what_to_install(tmp_path, monkeypatch):
+    """Debian's python3 without python3-venv cannot make a venv with pip: say so, and leave no
+    half-made .venv behind (the next run would take it for a working one)."""
+    spec = importlib.util.spec_from_file_location("course_script", ROOT / "course.py")
+    course = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(course)
+    monkeypatch.setattr(course, "VENV", tmp_path / ".venv")
+
+    def no_ensurepip(path, with_pip):
+        (path / "bin").mkdir(parents=True)  # what venv leaves when ensurepip fails
+        raise subprocess.CalledProcessError(1, ["python", "-m", "ensurepip"])
+
+    monkeypatch.setattr(course.venv, "create", no_ensurepip)
+    with pytest.raises(SystemExit, match="sudo apt install python3-venv"):
+        course.create_venv()
+    assert not (tmp_path / ".venv").exists()
