@@ -129,7 +129,7 @@ def rows_for(repeat: int, notebooks: bool, browser: bool = False) -> list[dict]:
     np.testing.assert_allclose(arm.ik_frame3(xy[:, 0], xy[:, 1], 0.0), numpy_loop_ik(xy),
                                atol=1e-9)
     Qp, poses = full_arm_poses(arm)  # noqa: N806
-    psi = np.arctan2(poses[:, 1, 0], poses[:, 0, 0])
+    psi = rl.ik.planar_angle(poses)
     rows: list[dict] = []
 
     def add(name, fn, reference=None, peer_fn=None, target=None, n=repeat, note="", per=1):

@@ -137,7 +137,6 @@ class SerialArm:
         """Geometric Jacobian at the tool point in the base frame: (6, n), rows [v; omega]."""
         return self._jacobian_kernel(joint_array(q, self.variables))[..., 0, :, :]
 
-
     # --- inverse kinematics --------------------------------------------------------------------
     @cached_property
     def planar_links(self) -> tuple[float, float]:
@@ -190,7 +189,7 @@ class SerialArm:
             raise ValueError(f"{self.name}: the joints after frame 3 take the tool out of the "
                              "XY plane; ik_tool solves planar arms only")
         frame3 = ik.planar_target(x, y, psi) @ np.linalg.inv(wrist)
-        phi = np.arctan2(frame3[..., 1, 0], frame3[..., 0, 0])
+        phi = ik.planar_angle(frame3)
         try:
             first = self.ik_frame3(frame3[..., 0, 3], frame3[..., 1, 3], phi, branch)
         except UnreachableError as exc:
@@ -198,30 +197,6 @@ class SerialArm:
                                    f"{', '.join(map(str, self.variables[3:]))}: {exc}",
                                    exc.mask, exc.distance) from None
         return np.concatenate([first, rest], axis=-1)
-
-
-    # --- statics -------------------------------------------------------------------------------
-    def joint_loads(self, q, force, moment=(0, 0, 0), frame: str = "tool") -> np.ndarray:
-        """Drive torques/forces (length n, or (N, n)) that hold the arm at rest while the tool
-        point exerts the wrench (force, moment) **on its environment** (Craig's convention,
-        the report's f6, n6). ``frame="tool"``: components in the tool frame (orientation of
-        the tool, origin at the tool point, the report's frame 6); ``"base"``: in the base
-        frame. For a load acting *on* the tool (a weight it carries), pass the negative.
-        Equal to J(q)^T [f; n] with both in the base frame.
-        """
-        return statics.numeric_loads(self, q, force, moment, frame).joints
-
-    def static_loads(self, q, force=(0, 0, 0), moment=(0, 0, 0), frame: str = "tool",
-                     masses: statics.LinkMasses | None = None,
-                     gravity=(0, 0, -9.81)) -> statics.StaticLoads:
-        """Every frame's force and moment and every drive's load; optionally with link weights
-        (``masses``) under ``gravity`` (a base-frame vector; the report has no gravity)."""
-        return statics.numeric_loads(self, q, force, moment, frame, masses, gravity)
-
-    def statics_symbolic(self, force=None, moment=None) -> statics.StaticLoads:
-        """The recursion in symbols; default wrench f6 = (f6x, f6y, f6z), n6 = 0, tool frame."""
-        return statics.symbolic_loads(self, force, moment)
-
 
     def ik_tool_auto(self, x, y, psi, fixed=None, branch: int = 1) -> np.ndarray:
         """All n joint values for the tool pose (x, y, psi), the redundancy resolved for you.
@@ -255,7 +230,7 @@ class SerialArm:
         tool = np.linalg.inv(frames[..., -2, :, :]) @ frames[..., -1, :, :]  # tool in frame n
         frame_n = ik.planar_target(x, y, psi) @ np.linalg.inv(tool)
         p_n = frame_n[..., :2, 3]
-        psi_n = np.arctan2(frame_n[..., 1, 0], frame_n[..., 0, 0])
+        psi_n = ik.planar_angle(frame_n)
         rho, d = np.hypot(a[..., 0], a[..., 1]), np.hypot(p_n[..., 0], p_n[..., 1])
         with np.errstate(divide="ignore", invalid="ignore"):
             k = (L1**2 + L2**2 - d**2 - rho**2) / (2 * d * rho)
@@ -264,6 +239,28 @@ class SerialArm:
         last = ik.wrap(psi_n + np.arctan2(a[..., 1], a[..., 0]) - beta)
         rest = np.concatenate([fixed, last[..., None]], axis=-1)
         return self.ik_tool(x, y, psi, rest, branch)
+
+    # --- statics -------------------------------------------------------------------------------
+    def joint_loads(self, q, force, moment=(0, 0, 0), frame: str = "tool") -> np.ndarray:
+        """Drive torques/forces (length n, or (N, n)) that hold the arm at rest while the tool
+        point exerts the wrench (force, moment) **on its environment** (Craig's convention,
+        the report's f6, n6). ``frame="tool"``: components in the tool frame (orientation of
+        the tool, origin at the tool point, the report's frame 6); ``"base"``: in the base
+        frame. For a load acting *on* the tool (a weight it carries), pass the negative.
+        Equal to J(q)^T [f; n] with both in the base frame.
+        """
+        return statics.numeric_loads(self, q, force, moment, frame).joints
+
+    def static_loads(self, q, force=(0, 0, 0), moment=(0, 0, 0), frame: str = "tool",
+                     masses: statics.LinkMasses | None = None,
+                     gravity=(0, 0, -9.81)) -> statics.StaticLoads:
+        """Every frame's force and moment and every drive's load; optionally with link weights
+        (``masses``) under ``gravity`` (a base-frame vector; the report has no gravity)."""
+        return statics.numeric_loads(self, q, force, moment, frame, masses, gravity)
+
+    def statics_symbolic(self, force=None, moment=None) -> statics.StaticLoads:
+        """The recursion in symbols; default wrench f6 = (f6x, f6y, f6z), n6 = 0, tool frame."""
+        return statics.symbolic_loads(self, force, moment)
 
 
 def geometric_jacobian(axis_frames: Sequence[sp.Matrix], tool: sp.Matrix,

@@ -182,6 +182,17 @@ def planar_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
     return np.array([target[0, 3] - current[0, 3], target[1, 3] - current[1, 3], dpsi])
 
 
+def planar_angle(T) -> np.ndarray:  # noqa: N803
+    """The angle of the x axis in the XY plane of poses T (..., 4, 4): atan2(r21, r11).
+    The inverse of :func:`planar_target`'s angle.
+
+    >>> float(planar_angle(planar_target(1.0, 2.0, 0.5)))
+    0.5
+    """
+    T = np.asarray(T, dtype=float)  # noqa: N806
+    return np.arctan2(T[..., 1, 0], T[..., 0, 0])
+
+
 def planar_target(x, y, psi) -> np.ndarray:
     """Poses (..., 4, 4) at (x, y, 0) with the x axis at angle psi in the XY plane.
 

@@ -29,7 +29,7 @@ from PIL import Image
 from . import plotting
 from .arm import SerialArm
 from .errors import UnreachableError
-from .ik import solve_ik, wrap
+from .ik import planar_angle, solve_ik, wrap
 from .validation import fixed_vector, joint_array
 
 DPI = 80
@@ -199,7 +199,7 @@ class Teach(Explorer):
         self.T = self.arm.fk(q)
         self.view.render()
         x, y, z = self.T[:3, 3] + 0.0
-        angle = np.degrees(np.arctan2(self.T[1, 0], self.T[0, 0]))
+        angle = np.degrees(planar_angle(self.T))
         drawn = self.tool_xy()
         self.readout.value = (
             f"<b>tool</b> at (<span class='tool-x'>{x:.4f}</span>, "
