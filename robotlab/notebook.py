@@ -7,8 +7,9 @@ The first code cell of chapter NN is::
 
     chapter(NN)
 
-which makes ``np``, ``sp``, ``plt``, ``HTML``, ``rl`` and robotlab's ``plotting``, ``tr``
-(trajectory), ``ik``, ``statics``, ``report_code``, ``report_figures`` and ``widgets``
+which makes ``np``, ``sp``, ``plt``, ``HTML``, ``rl`` and robotlab's ``plotting``,
+``printing`` (symbolic results in the course notation), ``quiz`` (check-yourself questions),
+``tr`` (trajectory), ``ik``, ``statics``, ``report_code``, ``report_figures`` and ``widgets``
 available. The chapters are listed once, in :data:`CHAPTERS`; the navigation and the contents
 table are made from it.
 ``chapter(2)`` shows (as links in JupyterLab):
@@ -27,11 +28,11 @@ import sympy as sp
 from IPython.display import HTML
 
 import robotlab as rl
-from robotlab import ik, plotting, report_code, report_figures, statics, widgets
+from robotlab import ik, plotting, printing, quiz, report_code, report_figures, statics, widgets
 from robotlab import trajectory as tr
 
-__all__ = ["HTML", "chapter", "contents", "ik", "np", "plotting", "plt", "report_code",
-           "report_figures", "rl", "sp", "statics", "tr", "widgets"]
+__all__ = ["HTML", "chapter", "contents", "ik", "np", "plotting", "plt", "printing", "quiz",
+           "report_code", "report_figures", "rl", "sp", "statics", "tr", "widgets"]
 
 
 @dataclass(frozen=True)
@@ -78,7 +79,8 @@ CHAPTERS = (
 # matplotlib settings for every figure of a chapter (a cell's own plt.subplots too): the one
 # place for the course's figure style. robotlab.plotting styles its axes explicitly (grid,
 # labels, aspect), so scripts and tests draw the same pictures without it.
-FIGURE_STYLE = {"figure.constrained_layout.use": True}
+FIGURE_STYLE = {"figure.constrained_layout.use": True,
+                "axes.prop_cycle": plt.cycler(color=plotting.PALETTE)}
 
 
 class Navigation:

@@ -23,6 +23,11 @@ from .arm import SerialArm
 from .transforms import link_transform, rot_x, trans_x
 
 LENGTH_UNIT = "m"  # the report labels d4 in metres (section 2.4)
+# Okabe and Ito's colour-blind-safe palette: the course's colours (the chapters' default
+# colour cycle too, robotlab.notebook.FIGURE_STYLE); frame axes x vermillion, y bluish green.
+PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442",
+           "#000000")
+X_AXIS_COLOR, Y_AXIS_COLOR = PALETTE[1], PALETTE[2]
 LINK_COLOR, JOINT_COLOR, SLIDE_COLOR, TOOL_COLOR = "#1f4e79", "white", "#c55a11", "#2e7d32"
 GRID_ALPHA = 0.3
 LINE_STYLES = ("-", "--", ":", "-.")  # one per labelled curve, so curves differ without colour
@@ -125,7 +130,7 @@ def _origins(arm: SerialArm, Q) -> np.ndarray:  # noqa: N803
 class ArmDrawing:
     """The arm in the XY plane: links as lines, revolute joints as circles, prismatic joints
     as a square guide with the sliding rod, the tool as a triangle, optionally every frame's
-    x (red) and y (green) axes."""
+    x (vermillion) and y (bluish green) axes."""
 
     def __init__(self, arm: SerialArm, q, ax=None, *, show_frames: bool = False,
                  label_frames: bool = True, color: str = LINK_COLOR, alpha: float = 1.0,
@@ -146,9 +151,9 @@ class ArmDrawing:
         self._frame_scale = frame_scale
         if show_frames:
             for _ in range(arm.n + 2):
-                x_axis = self.ax.plot([], [], "-", color="#d62728", lw=1.2, alpha=alpha, zorder=4)
-                y_axis = self.ax.plot([], [], "-", color="#2ca02c", lw=1.2, alpha=alpha, zorder=4)
-                self.frame_axes.append((x_axis[0], y_axis[0]))
+                axes = [self.ax.plot([], [], "-", color=c, lw=1.2, alpha=alpha, zorder=4)[0]
+                        for c in (X_AXIS_COLOR, Y_AXIS_COLOR)]
+                self.frame_axes.append(tuple(axes))
                 if label_frames:
                     self.frame_labels.append(self.ax.annotate(
                         "", (0, 0), xytext=(4, -12), textcoords="offset points", fontsize=8,

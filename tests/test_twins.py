@@ -19,7 +19,7 @@ IDS = [str(p.relative_to(ROOT)) for p in NOTEBOOKS]
 
 
 def test_every_chapter_and_assignment_source_is_paired():
-    assert len([p for p in NOTEBOOKS if p.parent == twins.CHAPTERS]) == 7
+    assert len([p for p in NOTEBOOKS if p.parent == twins.CHAPTERS and p.name[:2].isdigit()]) == 7
     assert len([p for p in NOTEBOOKS if twins.is_assignment_source(p)]) == 6
     for folder in (twins.CHAPTERS, twins.SOURCES):
         assert 'formats = "ipynb,md:myst"' in (folder / "jupytext.toml").read_text()

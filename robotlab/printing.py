@@ -1,0 +1,192 @@
+"""The course's one printer for symbolic results: the textbook shorthand (c1, s12, c123) and
+matrices that never run wider than the page.
+
+Every chapter shows sympy results through :func:`show` (one expression or an equation),
+:func:`matrix` (a matrix, entry by entry when it is too wide for one line) and
+:class:`Derivation` (a chain of equalities, one step a line). All three render as LaTeX in
+JupyterLab and in the book, and as short plain text elsewhere.
+
+>>> import sympy as sp
+>>> t1, t2 = sp.symbols("theta1 theta2")
+>>> print(latex(8 * sp.cos(t1) + 8 * sp.cos(t1 + t2)))
+8 c_{1} + 8 c_{12}
+>>> show(sp.Symbol("x"), 8 * sp.cos(t1) + 8 * sp.cos(t1 + t2))
+x = 8 c1 + 8 c12
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+
+import sympy as sp
+
+# A matrix is printed as one bmatrix when its widest row, counted in plain-text characters of
+# the shorthand, fits this budget; otherwise entry by entry.
+ROW_BUDGET = 60
+
+_INDEX = re.compile(r"^([A-Za-z]+)_?\{?(\d+)\}?$")
+
+
+def _index(symbol: sp.Symbol) -> str | None:
+    """The joint index of a symbol named like theta1 / q_2 / theta_{3}; None otherwise."""
+    match = _INDEX.match(symbol.name)
+    return match.group(2) if match else None
+
+
+def _angle_indices(argument) -> str | None:
+    """'123' for theta1 + theta2 + theta3 (each with coefficient 1, one digit each)."""
+    terms = sp.Add.make_args(sp.expand(argument))
+    if not all(isinstance(t, sp.Symbol) for t in terms):
+        return None
+    indices = [_index(t) for t in terms]
+    if None in indices or any(len(i) != 1 for i in indices):
+        return None
+    return "".join(sorted(indices))
+
+
+def shorthand(expr):
+    """``expr`` with every sin/cos of a sum of joint angles replaced by a symbol ``s12``/``c12``.
+
+    >>> t1, t2, t3 = sp.symbols("theta1 theta2 theta3")
+    >>> shorthand(sp.sin(t1 + t2 + t3) - sp.cos(t1))
+    -c1 + s123
+    """
+    expr = sp.sympify(expr)
+    replacements = {}
+    for function, letter in ((sp.cos, "c"), (sp.sin, "s")):
+        for call in expr.atoms(function):
+            indices = _angle_indices(call.args[0])
+            if indices:
+                replacements[call] = sp.Symbol(f"{letter}{indices}")
+    return expr.xreplace(replacements) if replacements else expr
+
+
+def _short_latex(name: str) -> str:
+    """c123 -> c_{123} (the shorthand symbols' LaTeX)."""
+    return f"{name[0]}_{{{name[1:]}}}"
+
+
+def latex(expr) -> str:
+    """LaTeX of ``expr`` in the course notation (shorthand, subscripted joint names)."""
+    short = shorthand(expr)
+    names = {s: _short_latex(s.name) for s in short.free_symbols
+             if re.fullmatch(r"[cs]\d+", s.name)}
+    return sp.latex(short, symbol_names=names)
+
+
+def text(expr) -> str:
+    """Plain text of ``expr`` in the course notation: ``8 c1 + 8 c12``."""
+    return sp.sstr(shorthand(expr)).replace("**", "^").replace("*", " ")
+
+
+def _label(name) -> tuple[str, str]:
+    """(LaTeX, text) of a left-hand side given as a string of LaTeX or a sympy expression."""
+    if isinstance(name, str):
+        return name, re.sub(r"[\\{}]", "", name)
+    return latex(name), text(name)
+
+
+class Display:
+    """Something shown as LaTeX in a notebook and as plain text in a console or a test."""
+
+    def __init__(self, tex: str, plain: str):
+        self.tex, self.plain = tex, plain
+
+    def _repr_latex_(self) -> str:
+        return f"$\\displaystyle {self.tex}$"
+
+    def __repr__(self) -> str:
+        return self.plain
+
+
+def show(lhs, rhs=None) -> Display:
+    """One expression, or the equation ``lhs = rhs``, in the course notation.
+
+    ``lhs`` may be LaTeX (a string) or a sympy expression."""
+    if rhs is None:
+        return Display(latex(lhs), text(lhs))
+    tex, plain = _label(lhs)
+    return Display(f"{tex} = {latex(rhs)}", f"{plain} = {text(rhs)}")
+
+
+def _width(entries: Iterable) -> int:
+    return sum(len(text(e)) + 2 for e in entries)
+
+
+def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
+    """The matrix ``M`` as ``name = [...]``. When a row would be wider than
+    :data:`ROW_BUDGET` characters, its long entries are named (``entry`` with the row and
+    column, by default the name's first capital in lower case: ``t_{14}``) and written out
+    one a line below the matrix.
+
+    >>> t1 = sp.Symbol("theta1")
+    >>> matrix("R", sp.Matrix([[sp.cos(t1), -sp.sin(t1)], [sp.sin(t1), sp.cos(t1)]]))
+    R = [[c1, -s1], [s1, c1]]
+    >>> x = sp.Symbol("x")
+    >>> matrix("T", sp.Matrix([[1, sp.expand((x + 1) ** 7)]]))
+    T = [[1, t12]]
+      t12 = x^7 + 7 x^6 + 21 x^5 + 35 x^4 + 35 x^3 + 21 x^2 + 7 x + 1
+    """
+    M = sp.Matrix(M)  # noqa: N806
+    tex, plain = _label(name)
+    capitals = re.findall(r"[A-Z]", plain) or re.findall(r"[A-Za-z]", plain) or ["m"]
+    letter = entry or capitals[0].lower()
+    shown, named = sp.Matrix(M), []
+    if max(_width(M.row(i)) for i in range(M.rows)) > ROW_BUDGET:
+        longest = ROW_BUDGET // M.cols
+        for i in range(M.rows):
+            for j in range(M.cols):
+                if len(text(M[i, j])) > longest:
+                    symbol = sp.Symbol(f"{letter}{i + 1}{j + 1}")
+                    shown[i, j] = symbol
+                    named.append((symbol, M[i, j]))
+    names = {s: f"{letter}_{{{s.name[len(letter):]}}}" for s, _ in named}
+
+    def tex_of(e):
+        return names[e] if e in names else latex(e)
+
+    body = r" \\ ".join(" & ".join(tex_of(e) for e in shown.row(i)) for i in range(M.rows))
+    rows = ", ".join("[" + ", ".join(text(e) for e in shown.row(i)) + "]"
+                     for i in range(M.rows))
+    tex_out = rf"{tex} = \begin{{bmatrix}} {body} \end{{bmatrix}}"
+    plain_out = [f"{plain} = [{rows}]"]
+    if named:
+        lines = r" \\ ".join(f"{names[s]} &= {latex(e)}" for s, e in named)
+        tex_out = (rf"\begin{{gathered}} {tex_out} \\ \text{{where}} \\ "
+                   rf"\begin{{aligned}} {lines} \end{{aligned}} \end{{gathered}}")
+        plain_out += [f"  {s.name} = {text(e)}" for s, e in named]
+    return Display(tex_out, "\n".join(plain_out))
+
+
+class Derivation:
+    """A chain of equalities typeset one step a line, each with an optional reason.
+
+    >>> x = sp.Symbol("x")
+    >>> Derivation("y", [(x**2 - 1, ""), ((x - 1) * (x + 1), "difference of squares")])
+    y = x^2 - 1
+      = (x - 1) (x + 1)    (difference of squares)
+    """
+
+    def __init__(self, lhs, steps: Sequence[tuple[object, str]]):
+        if not steps:
+            raise ValueError("a derivation needs at least one step")
+        self.lhs, self.steps = _label(lhs), list(steps)
+
+    def _repr_latex_(self) -> str:
+        tex = self.lhs[0]
+        lines = []
+        for k, (expr, why) in enumerate(self.steps):
+            body = expr if isinstance(expr, str) else latex(expr)
+            note = rf" && \text{{({why})}}" if why else ""
+            lines.append(f"{tex if k == 0 else ''} &= {body}{note}")
+        return r"$\displaystyle \begin{aligned} " + r" \\ ".join(lines) + r" \end{aligned}$"
+
+    def __repr__(self) -> str:
+        plain = self.lhs[1]
+        out = []
+        for k, (expr, why) in enumerate(self.steps):
+            body = expr if isinstance(expr, str) else text(expr)
+            start = f"{plain} = " if k == 0 else " " * len(plain) + " = "
+            out.append(start + body + (f"    ({why})" if why else ""))
+        return "\n".join(out)
