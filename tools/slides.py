@@ -163,7 +163,7 @@ def report(path: Path, tall: int = 30) -> tuple[str, int]:
 
 
 def chapters() -> list[Path]:
-    return sorted((ROOT / "notebooks").glob("*.ipynb"))
+    return sorted((ROOT / "notebooks").glob("[0-9][0-9]-*.ipynb"))
 
 
 def copy_assets(out: Path) -> None:
