@@ -35,7 +35,7 @@ True
 from __future__ import annotations
 
 import html
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from . import errata_proofs as p
@@ -414,11 +414,25 @@ CHECKED_COLUMNS = ("id", "where", "verdict", "the report says", "why it is right
                    "was")
 
 
-def errata_table(chapter: str) -> AuditTable:
-    """The errata of a chapter ('2', '3', '4'), proofs run."""
-    return AuditTable(tuple(errata(chapter)), ERRATA_COLUMNS)
+def _chosen(found: list[Item], ids: Sequence[str] | None, what: str) -> tuple[Item, ...]:
+    if ids is None:
+        return tuple(found)
+    wrong = [i for i in ids if item(i) not in found]
+    if wrong:
+        raise ValueError(f"{', '.join(wrong)}: not among the {what} of that chapter")
+    return tuple(item(i) for i in ids)
 
 
-def checked_table(chapter: str) -> AuditTable:
-    """What the audit checked in a chapter and found right."""
-    return AuditTable(tuple(checked(chapter)), CHECKED_COLUMNS)
+def errata_table(chapter: str | None = None, *, ids: Sequence[str] | None = None) -> AuditTable:
+    """The errata of a report chapter ('2', '3', '4'; None: all), or only those of ``ids``
+    (a notebook's share of them, in that order), proofs run.
+
+    >>> [row[0] for row in errata_table(ids=["3.M9", "3.M12"]).rows()]
+    ['3.M9', '3.M12']
+    """
+    return AuditTable(_chosen(errata(chapter), ids, "errata"), ERRATA_COLUMNS)
+
+
+def checked_table(chapter: str | None = None, *, ids: Sequence[str] | None = None) -> AuditTable:
+    """What the audit checked in a report chapter (or of ``ids``) and found right."""
+    return AuditTable(_chosen(checked(chapter), ids, "checked items"), CHECKED_COLUMNS)
