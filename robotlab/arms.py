@@ -7,6 +7,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import sympy as sp
 
 from .arm import SerialArm
@@ -75,3 +77,21 @@ def puma560() -> SerialArm:
         revolute(alpha=-sp.pi / 2),
     ])
     return SerialArm(table, name="PUMA 560 (Craig)")
+
+
+def with_joint_limits(arm: SerialArm, **limits: tuple[float, float]) -> SerialArm:
+    """The same arm with joint limits (radians or lengths) set by joint name; the other
+    joints keep theirs. A design choice made explicit: which targets stay reachable.
+
+    >>> import math
+    >>> arm = with_joint_limits(report_arm(), theta2=(0.0, math.pi))
+    >>> [j.limits for j in arm.dh.joints[1:4]]
+    [(0.0, 3.141592653589793), None, (0.0, 5.0)]
+    """
+    names = [str(v) for v in arm.variables]
+    unknown = sorted(set(limits) - set(names))
+    if unknown:
+        raise ValueError(f"no joint named {', '.join(unknown)}; the joints are {', '.join(names)}")
+    joints = [replace(j, limits=limits.get(name, j.limits))
+              for j, name in zip(arm.dh.joints, names, strict=True)]
+    return SerialArm(DHTable(joints, arm.dh.convention), arm.tool, arm.base, arm.name)

@@ -37,10 +37,10 @@ from .poses import planar_angle, planar_error, planar_target, pose_error, wrap
 from .validation import broadcast_numbers
 
 __all__ = [
-    "IKResult", "ToolSolutions", "TrackedPath", "frame3_pose", "half_angle_roots", "ik_frame3",
-    "ik_tool", "ik_tool_auto", "planar_2r_expressions", "planar_angle", "planar_error",
-    "planar_links", "planar_target", "pose_error", "solve_ik", "tool_solutions", "track_path",
-    "wrap",
+    "IKResult", "ToolSolutions", "TrackedPath", "elbow_name", "frame3_branches_within_limits",
+    "frame3_pose", "half_angle_roots", "ik_frame3", "ik_tool", "ik_tool_auto",
+    "planar_2r_expressions", "planar_angle", "planar_error", "planar_links", "planar_target",
+    "pose_error", "solve_ik", "tool_solutions", "track_path", "wrap",
 ]
 
 BOUNDARY_TOL = 1e-12  # relative slack at the annulus' edges, for rounding in the target
@@ -507,6 +507,21 @@ def _unreachable(x, y, r, closed: _Closed, what: str = "target") -> UnreachableE
     return UnreachableError(message, mask=bad, distance=np.where(bad, r, np.nan))
 
 
+ELBOWS = {1: "elbow down", -1: "elbow up"}
+
+
+def elbow_name(branch: int) -> str:
+    """What a branch looks like: -1 (theta2 < 0) puts the elbow on the left of the line from
+    the base to the target, seen from the base ("elbow up" for a target to the right of the
+    base), +1 on its right ("elbow down").
+
+    >>> elbow_name(-1), elbow_name(+1)
+    ('elbow up', 'elbow down')
+    """
+    _check_branch(branch)
+    return ELBOWS[branch]
+
+
 def _check_branch(branch) -> None:
     if branch not in (1, -1):
         raise ValueError(f"branch must be +1 or -1 (the sign of theta2), got {branch!r}")
@@ -539,6 +554,31 @@ def ik_frame3(arm, x, y=None, phi=None, branch: int = 1) -> np.ndarray:
     if _any(_outside(r, closed)):
         raise _unreachable(pose[0], pose[1], r, closed)
     return _result([theta1, theta2, theta3], one)
+
+
+def frame3_branches_within_limits(arm, x, y, phi) -> np.ndarray:
+    """Which elbow branches put frame 3 at (x, y), x3 at angle phi, with theta1..theta3 inside
+    the arm's joint limits (unlimited joints turn freely): shape (..., 2), column 0 branch +1,
+    column 1 branch -1; False for both where the target is out of reach. Angles are wrapped
+    to (-pi, pi] before the comparison, as :func:`ik_frame3` returns them.
+
+    >>> from robotlab import report_arm
+    >>> from robotlab.arms import with_joint_limits
+    >>> one_elbow = with_joint_limits(report_arm(), theta2=(0.0, np.pi))
+    >>> frame3_branches_within_limits(one_elbow, [8, 30], [8, 0], 0.0).tolist()
+    [[True, False], [False, False]]
+    """
+    closed = _closed(arm)
+    x, y, phi = broadcast_numbers(x=x, y=y, phi=phi)
+    within = []
+    for branch in (1, -1):
+        *angles, r = _evaluate(_frame3_kernel(), [x, y, phi, float(branch), closed.L1,
+                                                  closed.L2], False)
+        ok = ~_outside(r, closed)
+        for (low, high), angle in zip(closed.limits[:3], angles, strict=True):
+            ok &= (angle >= low) & (angle <= high)
+        within.append(ok)
+    return np.stack(within, axis=-1)
 
 
 def _split_targets(x, y, phi) -> dict:

@@ -35,7 +35,7 @@ from PIL import Image
 from . import plotting
 from .arm import SerialArm
 from .errors import UnreachableError
-from .ik import planar_angle, solve_ik, wrap
+from .ik import elbow_name, planar_angle, solve_ik, wrap
 from .validation import fixed_vector, joint_array
 
 DPI = 80
@@ -292,9 +292,15 @@ class IKExplorer(Explorer):
         extent = _arm_extent(arm)
         super().__init__(arm, fit=fit, scale=scale)
         q0 = np.zeros(arm.n)
-        colors = ["C0", "C1"] if self.closed_form else ["C0"]
-        self.drawings = [plotting.ArmDrawing(arm, q0, self.ax, color=c, label=f"branch {b:+d}")
-                         for c, b in zip(colors, (1, -1), strict=False)]
+        colors = [plotting.PALETTE[1], plotting.PALETTE[0]] if self.closed_form else ["C0"]
+        names = [f"branch {b:+d} ({elbow_name(b)})" if self.closed_form else "DLS solution"
+                 for b in (1, -1)]
+        self.drawings = [plotting.ArmDrawing(arm, q0, self.ax, color=c, label=name)
+                         for c, name in zip(colors, names, strict=False)]
+        if self.closed_form:  # branch -1 dashed over branch +1: both readable where they meet
+            self.drawings[1].links.set_linestyle((0, (4, 2)))
+            self.view.figure.legend(handles=[d.links for d in self.drawings], fontsize=8,
+                                    loc="outside lower center", ncols=2)
         (self.marker,) = self.ax.plot([], [], "*", ms=16, color="k", zorder=5)
         self.ax.set_title(f"IK: {arm.name}")
         self.view.moving([a for d in self.drawings for a in d.artists()] + [self.marker])
