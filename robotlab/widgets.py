@@ -275,7 +275,8 @@ class Teach(Explorer):
 
 
 class IKExplorer(Explorer):
-    """Slide a target (x, y, phi) for frame 3; both closed-form branches are drawn. Arms
+    """Slide a target (x, y, phi) for frame 3; both closed-form branches are drawn (elbow down
+    solid, elbow up dashed over it, named in a legend below the picture). Arms
     without a planar RRR start get one numerical (DLS) solution for the tool instead."""
 
     def __init__(self, arm: SerialArm, target=(8.0, 8.0, 0.0), rest=None, *,
