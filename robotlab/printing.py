@@ -16,9 +16,11 @@ x = 8 c1 + 8 c12
 
 from __future__ import annotations
 
+import html
 import re
 from collections.abc import Iterable, Sequence
 
+import numpy as np
 import sympy as sp
 
 # A matrix is printed as one bmatrix when its widest row, counted in plain-text characters of
@@ -26,6 +28,8 @@ import sympy as sp
 ROW_BUDGET = 60
 
 _INDEX = re.compile(r"^([A-Za-z]+)_?\{?(\d+)\}?$")
+# Force and moment components named like f6x, n4y: typeset f_{6x}, n_{4y}.
+_COMPONENT = re.compile(r"^([fn])(\d)([xyz])$")
 
 
 def _index(symbol: sp.Symbol) -> str | None:
@@ -72,6 +76,8 @@ def latex(expr) -> str:
     short = shorthand(expr)
     names = {s: _short_latex(s.name) for s in short.free_symbols
              if re.fullmatch(r"[cs]\d+", s.name)}
+    names.update({s: _COMPONENT.sub(r"\1_{\2\3}", s.name) for s in short.free_symbols
+                  if _COMPONENT.match(s.name)})
     return sp.latex(short, symbol_names=names)
 
 
@@ -190,3 +196,47 @@ class Derivation:
             start = f"{plain} = " if k == 0 else " " * len(plain) + " = "
             out.append(start + body + (f"    ({why})" if why else ""))
         return "\n".join(out)
+
+
+def beside(*shown: Display) -> Display:
+    """Displays side by side (e.g. the report's formula and the correct one).
+
+    >>> beside(show("a", 1), show("b", 2))
+    a = 1    |    b = 2
+    """
+    return Display(r" \qquad ".join(d.tex for d in shown),
+                   "    |    ".join(d.plain for d in shown))
+
+
+class Table:
+    """A small table of numbers or text: HTML in a notebook, aligned columns as text.
+
+    >>> Table(["joint", "load [N·m]"], [[1, -7.0], [2, 1.0]])
+    joint  load [N·m]
+        1     -7.0000
+        2      1.0000
+    """
+
+    def __init__(self, header: Sequence[str], rows: Sequence[Sequence], digits: int = 4):
+        self.header = [str(h) for h in header]
+        self.rows = [[self._cell(v, digits) for v in row] for row in rows]
+        if any(len(row) != len(self.header) for row in self.rows):
+            raise ValueError(f"every row needs {len(self.header)} entries, one per column")
+
+    @staticmethod
+    def _cell(value, digits: int) -> str:
+        if isinstance(value, float | np.floating):
+            return f"{float(value) + 0.0:.{digits}f}"
+        return str(value)
+
+    def _repr_html_(self) -> str:
+        head = "".join(f"<th>{html.escape(h)}</th>" for h in self.header)
+        body = "".join("<tr>" + "".join(f"<td>{html.escape(v)}</td>" for v in row) + "</tr>"
+                       for row in self.rows)
+        return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+    def __repr__(self) -> str:
+        widths = [max(len(r[k]) for r in [self.header, *self.rows])
+                  for k in range(len(self.header))]
+        return "\n".join("  ".join(v.rjust(w) for v, w in zip(r, widths, strict=True))
+                         for r in [self.header, *self.rows])

@@ -30,6 +30,7 @@ import ipywidgets as widgets
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.patches import FancyArrowPatch
 from PIL import Image
 
 from . import plotting
@@ -377,16 +378,17 @@ class StaticsExplorer(Explorer):
         ax_bar = self.view.axes[1]
         self.drawing = plotting.ArmDrawing(arm, self.q, self.ax)
         self.ax.set_title("arm and tool force")
-        (self.arrow,) = self.ax.plot([], [], "-", color="C3", lw=2.5, zorder=6)
-        (self.arrow_head,) = self.ax.plot([], [], ">", color="C3", ms=7, zorder=6)
-        self.arrow_scale = 0.25 * extent  # the length of the largest force the sliders allow
+        self.arrow = self.ax.add_patch(FancyArrowPatch(
+            (0, 0), (0, 0), arrowstyle="-|>", mutation_scale=22, lw=3.5,
+            color=plotting.PALETTE[1], zorder=6, label="tool force"))
+        self.arrow_scale = 0.4 * extent  # the length of the largest force the sliders allow
         labels = [f"l{i + 1}" for i in range(arm.n)]
         self.bars = ax_bar.bar(labels, np.zeros(arm.n), color="C0")
         ax_bar.axhline(0, color="k", lw=0.8)
         ax_bar.set_ylabel("drive load [N·m] (slides: [N])")
         ax_bar.set_title("joint loads")
         ax_bar.grid(True, axis="y", alpha=plotting.GRID_ALPHA)
-        self.view.moving([*self.drawing.artists(), self.arrow, self.arrow_head, *self.bars])
+        self.view.moving([*self.drawing.artists(), self.arrow, *self.bars])
         self.force_limit = _slider_limit(20.0, force)
         self.sliders = [_slider(f"f{axis}", "N", v, -self.force_limit, self.force_limit, 0.5)
                         for v, axis in zip(force, "xyz", strict=True)]
@@ -402,10 +404,9 @@ class StaticsExplorer(Explorer):
         self.loads = self.arm.joint_loads(self.q, force, frame=self.frame.value)
         T = self.arm.fk(self.q)  # noqa: N806
         base_force = force if self.frame.value == "base" else T[:3, :3] @ force
-        tip = T[:2, 3] + self.arrow_scale * base_force[:2] / self.force_limit
-        self.arrow.set_data([T[0, 3], tip[0]], [T[1, 3], tip[1]])
-        self.arrow_head.set_data([tip[0]], [tip[1]])
-        self.arrow_head.set_marker((3, 0, np.degrees(np.arctan2(*base_force[1::-1])) - 90))
+        self._arrow_ends = np.array([T[:2, 3], T[:2, 3] + self.arrow_scale * base_force[:2] /
+                                     self.force_limit])
+        self.arrow.set_positions(*self._arrow_ends)
         for bar, value in zip(self.bars, self.loads, strict=True):
             bar.set_height(value)
         needed = max(1.0, float(np.abs(self.loads).max()) * 1.15)
@@ -415,7 +416,7 @@ class StaticsExplorer(Explorer):
             self.view.invalidate()
 
     def focus(self) -> np.ndarray:
-        return np.vstack([self.drawing.points(), self.arrow.get_xydata()])
+        return np.vstack([self.drawing.points(), self._arrow_ends])
 
     def readout_html(self) -> str:
         return "<span class='joint-loads'>" + ", ".join(
