@@ -26,6 +26,8 @@ import sympy as sp
 # A matrix is printed as one bmatrix when its widest row, counted in plain-text characters of
 # the shorthand, fits this budget; otherwise entry by entry.
 ROW_BUDGET = 60
+# A sum longer than this (plain-text characters) is broken over several lines.
+LINE_BUDGET = 64
 
 _INDEX = re.compile(r"^([A-Za-z]+)_?\{?(\d+)\}?$")
 # Force and moment components named like f6x, n4y: typeset f_{6x}, n_{4y}.
@@ -81,6 +83,41 @@ def latex(expr) -> str:
     return sp.latex(short, symbol_names=names)
 
 
+def latex_lines(expr, budget: int = LINE_BUDGET) -> list[str]:
+    """The LaTeX of ``expr`` in pieces of at most about ``budget`` plain-text characters, cut
+    between the terms of a sum (each piece after the first starts with its + or -).
+
+    >>> x, y = sp.symbols("x y")
+    >>> latex_lines(x + y, budget=3)
+    ['x', '+ y']
+    """
+    short = shorthand(expr)
+    if len(text(short)) <= budget or not isinstance(short, sp.Add):
+        return [latex(short)]
+    pieces, width = [], budget + 1
+    for k, term in enumerate(short.as_ordered_terms()):
+        tex = latex(term)
+        signed = tex if k == 0 else (f"- {tex[1:].lstrip()}" if tex.startswith("-")
+                                     else f"+ {tex}")
+        size = len(text(term)) + 3
+        if pieces and width + size <= budget:
+            pieces[-1] += " " + signed
+            width += size
+        else:
+            pieces.append(signed)
+            width = size
+    return pieces
+
+
+def _aligned(lhs_tex: str, expr) -> str:
+    """``lhs = expr`` as aligned lines when ``expr`` is too long for one."""
+    lines = latex_lines(expr)
+    if len(lines) == 1:
+        return f"{lhs_tex} = {lines[0]}"
+    body = r" \\ &\quad ".join(lines)
+    return rf"\begin{{aligned}} {lhs_tex} &= {body} \end{{aligned}}"
+
+
 def text(expr) -> str:
     """Plain text of ``expr`` in the course notation: ``8 c1 + 8 c12``."""
     return sp.sstr(shorthand(expr)).replace("**", "^").replace("*", " ")
@@ -113,7 +150,7 @@ def show(lhs, rhs=None) -> Display:
     if rhs is None:
         return Display(latex(lhs), text(lhs))
     tex, plain = _label(lhs)
-    return Display(f"{tex} = {latex(rhs)}", f"{plain} = {text(rhs)}")
+    return Display(_aligned(tex, rhs), f"{plain} = {text(rhs)}")
 
 
 def _width(entries: Iterable) -> int:
@@ -123,8 +160,9 @@ def _width(entries: Iterable) -> int:
 def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     """The matrix ``M`` as ``name = [...]``. When a row would be wider than
     :data:`ROW_BUDGET` characters, its long entries are named (``entry`` with the row and
-    column, by default the name's first capital in lower case: ``t_{14}``) and written out
-    one a line below the matrix.
+    column, by default the name's first capital in lower case: ``t_{14}``; for a 3-vector
+    ``entry`` with x, y or z: ``entry="n3"`` names ``n_{3z}``) and written out one a line
+    below the matrix.
 
     >>> t1 = sp.Symbol("theta1")
     >>> matrix("R", sp.Matrix([[sp.cos(t1), -sp.sin(t1)], [sp.sin(t1), sp.cos(t1)]]))
@@ -139,15 +177,17 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     capitals = re.findall(r"[A-Z]", plain) or re.findall(r"[A-Za-z]", plain) or ["m"]
     letter = entry or capitals[0].lower()
     shown, named = sp.Matrix(M), []
+    vector = M.shape == (3, 1)  # a force or moment: entries named x, y, z (n1x, n1y, ...)
     if max(_width(M.row(i)) for i in range(M.rows)) > ROW_BUDGET:
         longest = ROW_BUDGET // M.cols
         for i in range(M.rows):
             for j in range(M.cols):
                 if len(text(M[i, j])) > longest:
-                    symbol = sp.Symbol(f"{letter}{i + 1}{j + 1}")
+                    symbol = sp.Symbol(f"{letter}{'xyz'[i] if vector else f'{i + 1}{j + 1}'}")
                     shown[i, j] = symbol
                     named.append((symbol, M[i, j]))
-    names = {s: f"{letter}_{{{s.name[len(letter):]}}}" for s, _ in named}
+    names = {s: _COMPONENT.sub(r"\1_{\2\3}", s.name) if _COMPONENT.match(s.name)
+             else f"{letter}_{{{s.name[len(letter):]}}}" for s, _ in named}
 
     def tex_of(e):
         return names[e] if e in names else latex(e)
@@ -158,7 +198,9 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     tex_out = rf"{tex} = \begin{{bmatrix}} {body} \end{{bmatrix}}"
     plain_out = [f"{plain} = [{rows}]"]
     if named:
-        lines = r" \\ ".join(f"{names[s]} &= {latex(e)}" for s, e in named)
+        lines = r" \\ ".join(_aligned(names[s], e).removeprefix(r"\begin{aligned} ")
+                              .removesuffix(r" \end{aligned}") if len(latex_lines(e)) > 1
+                              else f"{names[s]} &= {latex(e)}" for s, e in named)
         tex_out = (rf"\begin{{gathered}} {tex_out} \\ \text{{where}} \\ "
                    rf"\begin{{aligned}} {lines} \end{{aligned}} \end{{gathered}}")
         plain_out += [f"  {s.name} = {text(e)}" for s, e in named]
