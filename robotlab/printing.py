@@ -126,7 +126,8 @@ def text(expr) -> str:
 def _label(name) -> tuple[str, str]:
     """(LaTeX, text) of a left-hand side given as a string of LaTeX or a sympy expression."""
     if isinstance(name, str):
-        return name, re.sub(r"[\\{}]", "", name)
+        plain = re.sub(r"\\text\{([^}]*)\}", r"\1", name)
+        return name, re.sub(r"[\\{}]", "", plain)
     return latex(name), text(name)
 
 
@@ -205,6 +206,24 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
                    rf"\begin{{aligned}} {lines} \end{{aligned}} \end{{gathered}}")
         plain_out += [f"  {s.name} = {text(e)}" for s, e in named]
     return Display(tex_out, "\n".join(plain_out))
+
+
+def system(equations: Sequence[tuple[object, object]]) -> Display:
+    """Several equations ``lhs = rhs`` aligned at their = signs, long ones broken.
+
+    >>> x = sp.Symbol("x")
+    >>> system([("a", x + 1), ("b", 2 * x)])
+    a = x + 1
+    b = 2 x
+    """
+    rows, plain = [], []
+    for lhs, rhs in equations:
+        tex, label = _label(lhs)
+        rows.append(r" \\ &\quad ".join([f"{tex} &= {latex_lines(rhs)[0]}",
+                                            *latex_lines(rhs)[1:]]))
+        plain.append(f"{label} = {text(rhs)}")
+    return Display(r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}",
+                   "\n".join(plain))
 
 
 class Derivation:
