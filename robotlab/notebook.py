@@ -9,9 +9,9 @@ The first code cell of chapter NN is::
 
 which makes ``np``, ``sp``, ``plt``, ``HTML``, ``rl`` and robotlab's ``plotting``,
 ``printing`` (symbolic results in the course notation), ``quiz`` (check-yourself questions),
-``tr`` (trajectory), ``ik``, ``statics``, ``report_code``, ``report_figures`` and ``widgets``
-available. The chapters are listed once, in :data:`CHAPTERS`; the navigation and the contents
-table are made from it.
+``tr`` (trajectory), ``ik``, ``statics``, ``freebody``, ``errata`` (the audit of the report),
+``report_code``, ``report_figures`` and ``widgets`` available. The chapters are listed once,
+in :data:`CHAPTERS`; the navigation and the contents table are made from it.
 ``chapter(2)`` shows (as links in JupyterLab):
 
 >>> Navigation(2)
@@ -28,11 +28,23 @@ import sympy as sp
 from IPython.display import HTML
 
 import robotlab as rl
-from robotlab import ik, plotting, printing, quiz, report_code, report_figures, statics, widgets
+from robotlab import (
+    errata,
+    freebody,
+    ik,
+    plotting,
+    printing,
+    quiz,
+    report_code,
+    report_figures,
+    statics,
+    widgets,
+)
 from robotlab import trajectory as tr
 
-__all__ = ["HTML", "chapter", "contents", "ik", "np", "plotting", "plt", "printing", "quiz",
-           "report_code", "report_figures", "rl", "sp", "statics", "tr", "widgets"]
+__all__ = ["HTML", "chapter", "contents", "errata", "freebody", "ik", "np", "plotting", "plt",
+           "printing", "quiz", "report_code", "report_figures", "rl", "sp", "statics", "tr",
+           "widgets"]
 
 
 @dataclass(frozen=True)
