@@ -9,8 +9,8 @@ constant said so and its limits shaded (:func:`joint_panels`), postures as small
 >>> import numpy as np
 >>> from robotlab import report_arm
 >>> fig = joint_panels(report_arm(), [0, 1], np.array([[0, 0, 0, 2.5, 0], [1, 0, 0, 2.5, 0]]))
->>> [ax.get_ylim() for ax in fig.axes][3]  # d4 held: its whole stroke, with a margin
-(-0.5, 5.5)
+>>> [float(v) for v in fig.axes[3].get_ylim()]  # d4 held: its whole stroke, with a margin
+[-0.5, 5.5]
 """
 
 from __future__ import annotations

@@ -17,9 +17,9 @@ step per sample is the whole motion.
 >>> from robotlab import report_arm
 >>> arm = report_arm()
 >>> q0 = arm.ik_tool_auto(14.0, -4.0, 0.0)
->>> motion = follow_line(arm, (14.0, -4.0, 0.0), (8.0, 8.0, 0.5), q0, steps=100)
+>>> motion = follow_line(arm, (14.0, -4.0, 0.0), (8.0, 8.0, 0.5), q0, steps=400)
 >>> bool(motion.deviation().max() < 1e-3), motion.q.shape
-(True, (101, 5))
+(True, (401, 5))
 """
 
 from __future__ import annotations
@@ -64,7 +64,7 @@ def line_targets(start, end, steps: int, profile: Profile = CUBIC) -> np.ndarray
     >>> line_targets((0, 0, 0), (2, 0, 1), 2).tolist()
     [[0.0, 0.0, 0.0], [1.0, 0.0, 0.5], [2.0, 0.0, 1.0]]
     """
-    start, end = broadcast_numbers(start=start, end=end)
+    (start,), (end,) = broadcast_numbers(start=start), broadcast_numbers(end=end)
     if start.shape != (3,) or end.shape != (3,):
         raise ValueError(f"start and end must be planar poses (x, y, psi); got shapes "
                          f"{start.shape} and {end.shape}")
@@ -175,7 +175,7 @@ def joint_interpolation(q_start, q_end, steps: int, profile: Profile = CUBIC) ->
     >>> joint_interpolation([0.0, 0.0], [1.0, 2.0], 2, profile=Profile("linear")).tolist()
     [[0.0, 0.0], [0.5, 1.0], [1.0, 2.0]]
     """
-    q_start, q_end = broadcast_numbers(q_start=q_start, q_end=q_end)
+    (q_start,), (q_end,) = broadcast_numbers(q_start=q_start), broadcast_numbers(q_end=q_end)
     if q_start.shape != q_end.shape or q_start.ndim != 1:
         raise ValueError(f"q_start and q_end must be two postures of the same joints; got "
                          f"shapes {q_start.shape} and {q_end.shape}")
