@@ -170,7 +170,7 @@ def posture_grid(arm: SerialArm, Q, titles: Sequence[str], path=None, columns: i
     panels = [ax for ax in fig.axes if ax.get_visible()]
     if path is not None:
         for ax in panels:
-            direction_arrows(ax, path, count=4, size=11)
+            direction_arrows(ax, path, count=4)
     _fit_all(arm, panels, Q, path)
     if title is not None:
         fig.suptitle(title)

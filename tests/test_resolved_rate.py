@@ -64,6 +64,10 @@ def test_the_tool_follows_the_line_within_a_millimetre_and_the_error_is_second_o
     # the tool's pose is forward kinematics of the joints
     T = ARM.fk(motion.q)
     np.testing.assert_allclose(motion.tool[:, :2], T[:, :2, 3], atol=1e-12)
+    # it ends on the pose the closed form reaches (ik_tool_auto: another posture, same tool)
+    closed = ARM.fk(ARM.ik_tool_auto(*B))
+    np.testing.assert_allclose(T[-1][:2, 3], closed[:2, 3], atol=1e-3)
+    np.testing.assert_allclose(T[-1][:2, :2], closed[:2, :2], atol=1e-3)
 
 
 def test_with_the_spare_joints_locked_the_motion_is_the_closed_form():
