@@ -409,9 +409,10 @@ class AuditTable:
             or "(no items)"
 
 
-ERRATA_COLUMNS = ("id", "where", "the report says", "correct", "why", "proven", "was")
-CHECKED_COLUMNS = ("id", "where", "verdict", "the report says", "why it is right", "proven",
-                   "was")
+# What a reader needs; the audit's bookkeeping (each item's "was": its number in earlier
+# audits) stays in the registry (Item.was) and out of the chapters' tables.
+ERRATA_COLUMNS = ("id", "where", "the report says", "correct", "why", "proven")
+CHECKED_COLUMNS = ("id", "where", "verdict", "the report says", "why it is right", "proven")
 
 
 def _chosen(found: list[Item], ids: Sequence[str] | None, what: str) -> tuple[Item, ...]:
