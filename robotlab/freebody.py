@@ -102,8 +102,8 @@ def draw_free_body(arm: SerialArm, q, link: int, force=(0, 0, 0), moment=(0, 0, 
                    gravity=(0, 0, -9.81), ax=None, units: str = "N"):
     """Link ``link`` cut free, in the arm's plane: the rest of the arm faded, the link bold,
     each in-plane force an arrow at its point (length in proportion to its size) and each
-    z moment an arc (anticlockwise: positive), listed in the legend with who exerts it and
-    its values. Returns the axes.
+    z moment an arc (anticlockwise: positive; larger for a larger moment), listed in the
+    legend with who exerts it and its values. Returns the axes.
 
     >>> ax = draw_free_body(__import__("robotlab").report_arm(), [0, 0, 0, 0, 0], 2, [0, 1, 0])
     >>> len(ax.patches)  # two forces, two moments
@@ -111,14 +111,19 @@ def draw_free_body(arm: SerialArm, q, link: int, force=(0, 0, 0), moment=(0, 0, 
     """
     acting = link_wrenches(arm, q, link, force, moment, frame, masses, gravity)
     ax = ax if ax is not None else plt.subplots(figsize=(7, 6))[1]
-    plotting.ArmDrawing(arm, q, ax, color="0.8", alpha=0.7)
+    plotting.ArmDrawing(arm, q, ax, color="0.8", alpha=0.7, label="the rest of the arm")
     origins = arm.frames(q)[:, :3, 3]
     end = origins[link + 1] if link < arm.n else origins[-1]
     ax.plot(*np.c_[origins[link, :2], end[:2]], "-", color=plotting.PALETTE[0], lw=7,
             solid_capstyle="round", zorder=5, label=f"link {link}, cut free")
+    for marker, style, name in (("o", dict(mfc="white", mec="0.6"), "revolute joint"),
+                                ("s", dict(mfc="none", mec=plotting.SLIDE_COLOR), "slide guide"),
+                                ("^", dict(color=plotting.TOOL_COLOR), "tool point")):
+        ax.plot([], [], marker, ls="", ms=8, label=name, **style)  # legend entries
     extent = max(np.ptp(origins[:, :2], axis=0).max(), 1.0)
     largest = max(np.linalg.norm(w.force[:2]) for w in acting) or 1.0
     scale = 0.3 * extent / largest
+    strongest = max(abs(w.moment[2]) for w in acting) or 1.0
     for k, w in enumerate(acting):
         color = plotting.PALETTE[4] if w.by == "gravity" else plotting.PALETTE[1 + 2 * k]
         tip = w.point[:2] + scale * w.force[:2]
@@ -131,7 +136,9 @@ def draw_free_body(arm: SerialArm, q, link: int, force=(0, 0, 0), moment=(0, 0, 
             ax.annotate(name, tip, xytext=(6, 6), textcoords="offset points", fontsize=12,
                         color=color, zorder=9)
         if abs(w.moment[2]) > 1e-12:
-            _moment_arc(ax, w.point[:2], 0.08 * extent, w.moment[2] > 0, color)
+            size_of_moment = np.sqrt(abs(w.moment[2]) / strongest)  # arcs grow with |n_z|
+            _moment_arc(ax, w.point[:2], (0.04 + 0.08 * size_of_moment) * extent,
+                        w.moment[2] > 0, color)
             label += f", moment $n_z$ = {w.moment[2]:+.3g} {units}·m"
         ax.plot([], [], "-", color=color, lw=2.5, label=label)  # its legend entry
     every = np.vstack([origins[:, :2], *[w.point[:2] + scale * w.force[:2] for w in acting]])

@@ -53,7 +53,7 @@ def test_a_drawing_has_an_arrow_per_force_and_an_arc_per_moment():
     ax = freebody.draw_free_body(ARM, [0.3, 0.7, -0.5, 3, 0.9], 3, [0, 10, 0], frame="base",
                                  masses=MASSES, gravity=(0, -9.81, 0))
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert labels[0] == "link 3, cut free" and any(lab.startswith("$m_{3}g$") for lab in labels)
+    assert "link 3, cut free" in labels and any(lab.startswith("$m_{3}g$") for lab in labels)
     assert len(ax.patches) == 3 + 2  # three forces (two ends, the weight), two z moments
     plt.close(ax.figure)
 
