@@ -202,81 +202,162 @@ def teach_cell(nb) -> int:
     return next(i for i, c in enumerate(nb.cells) if "widgets.teach(" in c.source)
 
 
-# jupyterlab-rise 0.43.1 (the latest) is a separate app built on JupyterLab 4.3's packages; the
-# widget manager of ipywidgets 8.1.9 (jupyterlab_widgets 3.0.17, built for Lab 4.6) needs the
-# shared module @jupyterlab/console, which that app does not provide, so its widgets fall back
-# to their stored picture (upstream: jupyterlab-contrib/rise issues 119 and 126).
-RISE_WIDGETS_BROKEN = "@jupyterlab/console doesn't exist in shared scope"
+# The projection copy of teach that the test adds after the chapter's own: a lecturer's options.
+PROJECTED = 'widgets.teach(arm, q=np.radians([20, 50, -40, 0, 60]) + [0, 0, 0, 3, 0], ' \
+            'fit="arm", scale=1.6)'
+JOINTS = ("θ1 [°]", "θ2 [°]", "θ3 [°]", "d4 [m]", "θ5 [°]")
+
+# What jupyterlab-rise 0.43.1's own page logs whatever it shows (measured on chapter 00, which has
+# no widget, with no Lab extension loaded at all): the optional stylesheets it looks for beside the
+# notebook (rise.css, NAME.css; the server answers 404), and a recursion in the design tokens of
+# its toolkit's web components (RISE's page sets no JupyterLab theme). Any other console error,
+# failed request or request to another host fails the test.
+RISE_OWN_ERRORS = (
+    re.compile(r"(Refused to apply style from '|failed: )http://127\.0\.0\.1:\d+/files/"
+               r"(rise|02-forward-kinematics)\.css"),
+    re.compile(r"RangeError: Maximum call stack size exceeded @ .*/static/rise/\d+\.bundle\.js$"),
+)
+
+# Where the slideshow is: the index of the present slide (subslides counted as slides, in order),
+# how many slides there are, and the fragments of the present one, shown and in all.
+WHERE = """() => {
+  const leaves = [...document.querySelectorAll('.reveal .slides section')]
+    .filter(s => !s.querySelector('section'));
+  const i = leaves.findIndex(s => s.classList.contains('present'));
+  return [i, leaves.length, leaves[i].querySelectorAll('.fragment.visible').length,
+          leaves[i].querySelectorAll('.fragment').length];
+}"""
 
 
-def test_rise_slideshow_of_a_chapter_with_a_widget(browser_context, tmp_path):
-    """02 in JupyterLab, run, then RISE's slideshow command on the teach slide: the slide shows,
-    its cell runs on Lab's kernel, and (where RISE can host ipywidgets) a slider moves the arm."""
+def presented_chapter(nb, teach: int):
+    """The chapter as the test presents it: every cell decided (undecided cells take the default)
+    and, after teach's slide, a slide with the projection copy of the widget."""
+    nb = slides.with_decisions(nb)
+    after = next((i for i in range(teach + 1, len(nb.cells))
+                  if slides.decision(nb.cells[i]) in slides.STARTS), len(nb.cells))
+    nb.cells[after:after] = [
+        nbformat.v4.new_markdown_cell("## On the projector", metadata={
+            "slideshow": {"slide_type": "slide"}}),
+        nbformat.v4.new_code_cell(PROJECTED, metadata={"slideshow": {"slide_type": "-"}})]
+    return nb
+
+
+def test_rise_presents_a_chapter_with_live_widgets(browser_context, tmp_path):
+    """Chapter 02 presented with RISE as a lecturer does: run in JupyterLab, then RISE's slideshow
+    from the first slide, stepped through with Space to the end, every slide and fragment in turn.
+    On teach's slide a dragged joint slider moves the drawn arm and the tool position follows FK;
+    the projection copy (scale=1.6, fit="arm") is drawn 1.6 times as large, fits the screen and
+    moves too. No console error but RISE's own (RISE_OWN_ERRORS)."""
     chapter = "02-forward-kinematics.ipynb"
     with lab_server(tmp_path) as url:
-        # The chapter as slides (cells without a decision take the default), without its
-        # twin: the server's jupytext would otherwise refuse a notebook newer than its twin.
+        # Without its twin: the server's jupytext would otherwise refuse a notebook newer than it.
         path = tmp_path / "notebooks" / chapter
-        nb = slides.with_decisions(nbformat.read(path, as_version=4))
+        original = nbformat.read(path, as_version=4)
+        nb = presented_chapter(original, teach_cell(original))
         nbformat.write(nb, path)
         path.with_suffix(".md").unlink()
+        outline = slides.outline(nb)
         lab = browser_context.new_page()
         lab.set_default_navigation_timeout(120_000)  # Lab loads slowly on a busy machine
         try:
             open_and_run(lab, url, chapter)
-            lab.evaluate(f"() => {{ window.jupyterapp.shell.currentWidget.content"
-                         f".activeCellIndex = {teach_cell(nb)}; }}")
+            lab.evaluate("() => { window.jupyterapp.shell.currentWidget.content"
+                         ".activeCellIndex = 0; }")
             with browser_context.expect_page() as opened:
                 lab.evaluate("() => window.jupyterapp.commands.execute('RISE:slideshow')")
             show = opened.value
-            errors: list[str] = []
-            show.on("console", lambda m: m.type == "error" and errors.append(m.text))
+            errors = watch_errors(show)
             try:
                 assert f"/rise/{chapter}" in show.url
-                present = show.locator(".reveal section.present")
-                cell = present.locator(".jp-CodeCell.jp-mod-active")
-                expect(cell).to_contain_text("widgets.teach(", timeout=90_000)
-                prompt = cell.locator(".jp-InputPrompt")
-                before = prompt.inner_text()
-                prompt.click()
-                show.keyboard.press("Control+Enter")  # run it on Lab's kernel, stay on the slide
-                expect(prompt).not_to_have_text(before, timeout=60_000)
-                expect(cell.locator(".jp-OutputArea-output img, .widget-hslider").first) \
-                    .to_be_visible(timeout=60_000)
-                move_teach_slider(show, present, errors)
+                show.locator(".reveal section.present").last.wait_for(timeout=90_000)
+                widths = present_to_the_end(show, outline)
+                assert widths[PROJECTED] == pytest.approx(1.6 * widths["teach"], abs=2)
+                unexpected = [e for e in errors
+                              if not any(p.search(e) for p in RISE_OWN_ERRORS)]
+                assert not unexpected, f"console errors in the slideshow: {unexpected}"
             finally:
-                ARTIFACTS.mkdir(exist_ok=True)
-                show.screenshot(path=str(ARTIFACTS / "editions-rise-02-teach.png"))
                 show.close()
         finally:
             lab.close()
 
 
-def move_teach_slider(show, present, errors: list[str]) -> None:
-    """Drag teach's theta1 slider in the slideshow; the tool position shown follows FK."""
-    sliders = present.locator(".widget-hslider")
-    try:
-        sliders.first.wait_for(timeout=30_000)
-    except playwright_api.TimeoutError:
-        if any(RISE_WIDGETS_BROKEN in e for e in errors):
-            pytest.xfail("jupyterlab-rise 0.43.1 cannot host the widget manager of "
-                         "ipywidgets 8.1.9 (jupyterlab-contrib/rise#126): the slide shows "
-                         "the widget's stored picture")
-        raise
-    theta1 = slider(present, "θ1 [°]")
-    expect(theta1.locator(".widget-readout")).to_have_text("20", timeout=60_000)
-    box = theta1.locator(".noUi-handle").bounding_box()
-    x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+def watch_errors(page) -> list[str]:
+    """The page's console errors (with where they come from), failures and foreign requests."""
+    errors: list[str] = []
+    page.on("console", lambda m: m.type == "error" and errors.append(
+        f"{m.text} @ {m.location.get('url', '')}"))
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("requestfailed", lambda r: errors.append(f"failed: {r.url}"))
+    page.on("request", lambda r: r.url.startswith(("http://127.0.0.1", "data:", "blob:"))
+            or errors.append(f"request to another host: {r.url}"))
+    return errors
+
+
+def present_to_the_end(show, outline) -> dict[str, float]:
+    """Step through the slideshow with Space from the first slide to the last fragment of the
+    last one, checking each step against the chapter's outline; move the widgets on the way.
+    Returns the width of each widget's picture (teach's and the projection copy's)."""
+    where = show.evaluate(WHERE)
+    assert where == [0, len(outline), 0, outline[0].fragments], where
+    widths: dict[str, float] = {}
+    while True:
+        index, _, shown, fragments = where
+        assert fragments == outline[index].fragments, f"slide {index}: {where}"
+        present = show.locator(".reveal section.present").last
+        if shown == 0:  # a new slide: its picture, and its widget moved
+            show.screenshot(path=str(ARTIFACTS / f"editions-rise-02-slide-{index:02d}.png"))
+            code = [text.strip() for text in
+                    present.locator(".jp-CodeCell .jp-InputArea-editor").all_inner_texts()]
+            if PROJECTED in code:
+                widths[PROJECTED] = move_a_joint(show, present, index)
+            elif any("widgets.teach(" in text for text in code):
+                widths["teach"] = move_a_joint(show, present, index)
+        if index == len(outline) - 1 and shown == fragments:
+            break
+        show.keyboard.press("Space")
+        step = show.evaluate(WHERE)
+        assert step == [index, len(outline), shown + 1, fragments] if shown < fragments \
+            else step[:3] == [index + 1, len(outline), 0], f"Space from {where} went to {step}"
+        where = step
+    show.keyboard.press("Space")  # the end: nothing after the last slide
+    assert show.evaluate(WHERE) == where
+    assert set(widths) == {"teach", PROJECTED}, f"widgets moved: {sorted(widths)}"
+    return widths
+
+
+def move_a_joint(show, present, index: int) -> float:
+    """Drag theta1's slider of the widget on the present slide: the readout changes, the
+    picture is redrawn and the tool position shown is FK of the joints shown. The picture must
+    fit the screen; returns its width on the page."""
+    ARTIFACTS.mkdir(exist_ok=True)
+    picture = present.locator("img.widget-image").first
+    expect(picture).to_be_visible(timeout=60_000)
+    box = picture.bounding_box()
+    screen = show.viewport_size
+    assert box["x"] >= 0 and box["y"] >= 0 and box["x"] + box["width"] <= screen["width"] \
+        and box["y"] + box["height"] <= screen["height"], f"slide {index}: {box} off {screen}"
+    before = picture.screenshot(path=str(ARTIFACTS / f"editions-rise-02-slide-{index:02d}"
+                                                     "-widget-before.png"))
+    theta1 = slider(present, JOINTS[0])
+    start = theta1.locator(".widget-readout").inner_text()
+    handle = theta1.locator(".noUi-handle").bounding_box()
+    x, y = handle["x"] + handle["width"] / 2, handle["y"] + handle["height"] / 2
     show.mouse.move(x, y)
     show.mouse.down()
-    show.mouse.move(x + 15, y, steps=5)
+    show.mouse.move(x + 25, y, steps=5)
     show.mouse.up()
-    value = float(theta1.locator(".widget-readout").inner_text().replace("−", "-"))
-    assert value != 20
-    q = np.radians([value, 50, -40, 0, 60])
-    q[3] = 3.0
+    expect(theta1.locator(".widget-readout")).not_to_have_text(start, timeout=30_000)
+    shown = [float(slider(present, j).locator(".widget-readout").inner_text()
+                   .replace("−", "-")) for j in JOINTS]
+    q = np.radians(shown)
+    q[3] = shown[3]
     expect(present.locator(".tool-x").first).to_have_text(
         f"{rl.report_arm().fk(q)[0, 3]:.4f}", timeout=60_000)
+    show.wait_for_timeout(500)  # the new picture has arrived with the numbers; let it paint
+    after = picture.screenshot(path=str(ARTIFACTS / f"editions-rise-02-slide-{index:02d}"
+                                                    "-widget-after.png"))
+    assert after != before, f"slide {index}: the drawn arm did not move"
+    return box["width"]
 
 
 def test_rise_is_installed_and_enabled():
