@@ -231,14 +231,14 @@ WHERE = """() => {
 
 def presented_chapter(nb, teach: int):
     """The chapter as the test presents it: every cell decided (undecided cells take the default)
-    and, after teach's slide, a slide with the projection copy of the widget."""
+    and, after teach's slide, a slide with the projection copy of the widget as a fragment."""
     nb = slides.with_decisions(nb)
     after = next((i for i in range(teach + 1, len(nb.cells))
                   if slides.decision(nb.cells[i]) in slides.STARTS), len(nb.cells))
     nb.cells[after:after] = [
         nbformat.v4.new_markdown_cell("## On the projector", metadata={
             "slideshow": {"slide_type": "slide"}}),
-        nbformat.v4.new_code_cell(PROJECTED, metadata={"slideshow": {"slide_type": "-"}})]
+        nbformat.v4.new_code_cell(PROJECTED, metadata={"slideshow": {"slide_type": "fragment"}})]
     return nb
 
 
@@ -271,7 +271,7 @@ def test_rise_presents_a_chapter_with_live_widgets(browser_context, tmp_path):
                 assert f"/rise/{chapter}" in show.url
                 show.locator(".reveal section.present").last.wait_for(timeout=90_000)
                 widths = present_to_the_end(show, outline)
-                assert widths[PROJECTED] == pytest.approx(1.6 * widths["teach"], abs=2)
+                assert widths["projected"] == pytest.approx(1.6 * widths["teach"], abs=2)
                 unexpected = [e for e in errors
                               if not any(p.search(e) for p in RISE_OWN_ERRORS)]
                 assert not unexpected, f"console errors in the slideshow: {unexpected}"
@@ -293,9 +293,27 @@ def watch_errors(page) -> list[str]:
     return errors
 
 
+# The code of the present slide's code cells, None for a cell in a fragment not shown yet.
+SHOWN_CODE = """() => {
+  const slide = [...document.querySelectorAll('.reveal .slides section.present')]
+    .find(s => !s.querySelector('section'));
+  return [...slide.querySelectorAll('.jp-CodeCell')].map(cell => {
+    const fragment = cell.closest('.fragment');
+    return fragment && !fragment.classList.contains('visible') ? null
+      : cell.querySelector('.jp-InputArea-editor').innerText.trim();
+  });
+}"""
+
+
+def widget_kind(code: str | None) -> str | None:
+    if code == PROJECTED:
+        return "projected"
+    return "teach" if code and "widgets.teach(" in code else None
+
+
 def present_to_the_end(show, outline) -> dict[str, float]:
     """Step through the slideshow with Space from the first slide to the last fragment of the
-    last one, checking each step against the chapter's outline; move the widgets on the way.
+    last one, checking each step against the chapter's outline; move each widget once shown.
     Returns the width of each widget's picture (teach's and the projection copy's)."""
     where = show.evaluate(WHERE)
     assert where == [0, len(outline), 0, outline[0].fragments], where
@@ -303,15 +321,14 @@ def present_to_the_end(show, outline) -> dict[str, float]:
     while True:
         index, _, shown, fragments = where
         assert fragments == outline[index].fragments, f"slide {index}: {where}"
-        present = show.locator(".reveal section.present").last
-        if shown == 0:  # a new slide: its picture, and its widget moved
+        if shown == 0:
             show.screenshot(path=str(ARTIFACTS / f"editions-rise-02-slide-{index:02d}.png"))
-            code = [text.strip() for text in
-                    present.locator(".jp-CodeCell .jp-InputArea-editor").all_inner_texts()]
-            if PROJECTED in code:
-                widths[PROJECTED] = move_a_joint(show, present, index)
-            elif any("widgets.teach(" in text for text in code):
-                widths["teach"] = move_a_joint(show, present, index)
+        present = show.locator(".reveal section.present").last
+        for k, code in enumerate(show.evaluate(SHOWN_CODE)):
+            kind = widget_kind(code)
+            if kind and kind not in widths:
+                widths[kind] = move_a_joint(show, present.locator(".jp-CodeCell").nth(k),
+                                            f"{index:02d}-{kind}")
         if index == len(outline) - 1 and shown == fragments:
             break
         show.keyboard.press("Space")
@@ -321,24 +338,23 @@ def present_to_the_end(show, outline) -> dict[str, float]:
         where = step
     show.keyboard.press("Space")  # the end: nothing after the last slide
     assert show.evaluate(WHERE) == where
-    assert set(widths) == {"teach", PROJECTED}, f"widgets moved: {sorted(widths)}"
+    assert set(widths) == {"teach", "projected"}, f"widgets moved: {sorted(widths)}"
     return widths
 
 
-def move_a_joint(show, present, index: int) -> float:
-    """Drag theta1's slider of the widget on the present slide: the readout changes, the
-    picture is redrawn and the tool position shown is FK of the joints shown. The picture must
-    fit the screen; returns its width on the page."""
+def move_a_joint(show, cell, name: str) -> float:
+    """Drag theta1's slider of the widget in ``cell``: the readout changes, the picture is
+    redrawn and the tool position shown is FK of the joints shown. The picture must fit the
+    screen; returns its width on the page."""
     ARTIFACTS.mkdir(exist_ok=True)
-    picture = present.locator("img.widget-image").first
+    picture = cell.locator("img.widget-image").first
     expect(picture).to_be_visible(timeout=60_000)
     box = picture.bounding_box()
     screen = show.viewport_size
     assert box["x"] >= 0 and box["y"] >= 0 and box["x"] + box["width"] <= screen["width"] \
-        and box["y"] + box["height"] <= screen["height"], f"slide {index}: {box} off {screen}"
-    before = picture.screenshot(path=str(ARTIFACTS / f"editions-rise-02-slide-{index:02d}"
-                                                     "-widget-before.png"))
-    theta1 = slider(present, JOINTS[0])
+        and box["y"] + box["height"] <= screen["height"], f"{name}: {box} off {screen}"
+    before = picture.screenshot(path=str(ARTIFACTS / f"editions-rise-02-{name}-before.png"))
+    theta1 = slider(cell, JOINTS[0])
     start = theta1.locator(".widget-readout").inner_text()
     handle = theta1.locator(".noUi-handle").bounding_box()
     x, y = handle["x"] + handle["width"] / 2, handle["y"] + handle["height"] / 2
@@ -347,16 +363,15 @@ def move_a_joint(show, present, index: int) -> float:
     show.mouse.move(x + 25, y, steps=5)
     show.mouse.up()
     expect(theta1.locator(".widget-readout")).not_to_have_text(start, timeout=30_000)
-    shown = [float(slider(present, j).locator(".widget-readout").inner_text()
-                   .replace("−", "-")) for j in JOINTS]
+    shown = [float(slider(cell, j).locator(".widget-readout").inner_text().replace("−", "-"))
+             for j in JOINTS]
     q = np.radians(shown)
     q[3] = shown[3]
-    expect(present.locator(".tool-x").first).to_have_text(
+    expect(cell.locator(".tool-x").first).to_have_text(
         f"{rl.report_arm().fk(q)[0, 3]:.4f}", timeout=60_000)
-    show.wait_for_timeout(500)  # the new picture has arrived with the numbers; let it paint
-    after = picture.screenshot(path=str(ARTIFACTS / f"editions-rise-02-slide-{index:02d}"
-                                                    "-widget-after.png"))
-    assert after != before, f"slide {index}: the drawn arm did not move"
+    show.wait_for_timeout(500)  # the new picture came with the numbers; let it be painted
+    after = picture.screenshot(path=str(ARTIFACTS / f"editions-rise-02-{name}-after.png"))
+    assert after != before, f"{name}: the drawn arm did not move"
     return box["width"]
 
 
