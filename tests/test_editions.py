@@ -4,8 +4,9 @@ Builds both editions as their commands do (`course.py slides`, `course.py book`)
 every chapter of each from file://: its mathematics typeset by MathJax (no raw TeX left in the
 text), every image loaded, no console error, no request to another host; the slides advance
 and show their fragments; the book has its navigation, search, glossary, live links and the
-assignments without solutions. Then one chapter with a widget is presented with RISE in
-JupyterLab and a slider of its widget moved. Screenshots go to tests/browser-artifacts/.
+assignments without solutions. Then a chapter with a widget is presented with RISE in
+JupyterLab from its first slide to its last, its widgets moved on their slides. Screenshots go
+to tests/browser-artifacts/.
 Skips where no Chromium is installed, except under CI (CI=true), where it must run.
 """
 
