@@ -11,7 +11,8 @@ picture, and the summary is what nbval compares.
 readout, the display data, ``fit`` and ``scale``); each widget adds what makes it different:
 its drawing (``draw``), its readout and its summary. Every widget takes ``fit="arm"`` to zoom
 to the drawn arm instead of showing the whole workspace, and ``scale`` to draw everything
-(picture, fonts, lines) larger, e.g. ``scale=1.6`` for a projector.
+(picture, fonts, lines, the sliders and the readout) larger, e.g. ``scale=1.6`` for a
+projector.
 
 >>> from robotlab import report_arm
 >>> view = teach(report_arm())
@@ -101,6 +102,7 @@ class Explorer:
         self.arm, self.fit = arm, plotting.check_fit(fit)
         if not (np.isfinite(scale) and scale > 0):
             raise ValueError(f"scale must be a positive number (1 = the usual size); got {scale}")
+        self.scale = float(scale)
         self.view = FigureView(figsize, ncols, width_ratios, scale)
         self.ax = self.view.axes[0]
         self.readout = widgets.HTML()
@@ -113,7 +115,7 @@ class Explorer:
             plotting.set_limits(self.ax, extent)
         for control in controls:
             control.observe(self._changed, names="value")
-        self.widget = widget
+        self.widget = widget if self.scale == 1 else _projected(widget, self.scale)
         self.update()
 
     def _beside(self, controls) -> widgets.Widget:
@@ -165,6 +167,19 @@ class Explorer:
         bundle["text/plain"] = self.summary()
         bundle["image/png"] = base64.b64encode(self.view.png).decode("ascii")
         return bundle
+
+
+def _projected(widget: widgets.Widget, scale: float) -> widgets.Widget:
+    """``widget`` with its controls' text and sizes ``scale`` times the usual (ipywidgets'
+    CSS variables, set for this widget only), for a projector."""
+    name = f"robotlab-scale-{round(scale * 100)}"
+    sizes = {"font-size": 13, "inline-height": 28, "inline-width": 300,
+             "inline-width-short": 148, "inline-label-width": 80, "slider-handle-size": 16}
+    rules = "".join(f"--jp-widgets-{k}: {v * scale:.0f}px; " for k, v in sizes.items())
+    css = widgets.HTML(f"<style>.{name} {{ {rules}}} .{name} .widget-html-content "
+                       f"{{ font-size: {100 * scale:.0f}%; }}</style>")
+    widget.add_class(name)
+    return widgets.VBox([css, widget])
 
 
 def _slider(name: str, unit: str, value: float, low: float, high: float, step: float,

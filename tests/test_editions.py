@@ -247,8 +247,8 @@ def test_rise_presents_a_chapter_with_live_widgets(browser_context, tmp_path):
     """Chapter 02 presented with RISE as a lecturer does: run in JupyterLab, then RISE's slideshow
     from the first slide, stepped through with Space to the end, every slide and fragment in turn.
     On teach's slide a dragged joint slider moves the drawn arm and the tool position follows FK;
-    the projection copy (scale=1.6, fit="arm") is drawn 1.6 times as large, fits the screen and
-    moves too. No console error but RISE's own (RISE_OWN_ERRORS)."""
+    the projection copy (scale=1.6, fit="arm") is drawn 1.6 times as large, its sliders' labels
+    too, fits the screen and moves too. No console error but RISE's own (RISE_OWN_ERRORS)."""
     chapter = "02-forward-kinematics.ipynb"
     with lab_server(tmp_path) as url:
         # Without its twin: the server's jupytext would otherwise refuse a notebook newer than it.
@@ -271,8 +271,9 @@ def test_rise_presents_a_chapter_with_live_widgets(browser_context, tmp_path):
             try:
                 assert f"/rise/{chapter}" in show.url
                 show.locator(".reveal section.present").last.wait_for(timeout=90_000)
-                widths = present_to_the_end(show, outline)
-                assert widths["projected"] == pytest.approx(1.6 * widths["teach"], abs=2)
+                sizes = present_to_the_end(show, outline)  # (picture width, label font size)
+                assert sizes["projected"][0] == pytest.approx(1.6 * sizes["teach"][0], abs=2)
+                assert sizes["projected"][1] == pytest.approx(1.6 * sizes["teach"][1], abs=1)
                 unexpected = [e for e in errors
                               if not any(p.search(e) for p in RISE_OWN_ERRORS)]
                 assert not unexpected, f"console errors in the slideshow: {unexpected}"
@@ -315,7 +316,8 @@ def widget_kind(code: str | None) -> str | None:
 def present_to_the_end(show, outline) -> dict[str, float]:
     """Step through the slideshow with Space from the first slide to the last fragment of the
     last one, checking each step against the chapter's outline; move each widget once shown.
-    Returns the width of each widget's picture (teach's and the projection copy's)."""
+    Returns the picture width and a slider label's font size of each widget (teach's and the
+    projection copy's)."""
     where = show.evaluate(WHERE)
     assert where == [0, len(outline), 0, outline[0].fragments], where
     widths: dict[str, float] = {}
@@ -373,7 +375,8 @@ def move_a_joint(show, cell, name: str) -> float:
     show.wait_for_timeout(500)  # the new picture came with the numbers; let it be painted
     after = picture.screenshot(path=str(ARTIFACTS / f"editions-rise-02-{name}-after.png"))
     assert after != before, f"{name}: the drawn arm did not move"
-    return box["width"]
+    label = theta1.locator(".widget-label").first
+    return box["width"], label.evaluate("e => parseFloat(getComputedStyle(e).fontSize)")
 
 
 def test_rise_is_installed_and_enabled():

@@ -183,6 +183,11 @@ def test_scale_draws_the_same_picture_larger():
     assert int(large.view.image.width) == 2 * int(small.view.image.width)
     assert large.view.figure.canvas.get_width_height() == tuple(
         2 * v for v in small.view.figure.canvas.get_width_height())
+    # the controls grow with the picture: ipywidgets' sizes, for this widget only
+    assert "robotlab-scale-200" in large.widget.children[1]._dom_classes
+    css = large.widget.children[0].value
+    assert "--jp-widgets-font-size: 26px" in css and "--jp-widgets-inline-width: 600px" in css
+    assert small.widget is not None and not small.widget._dom_classes
     with pytest.raises(ValueError, match="scale must be a positive number"):
         w.teach(arm, scale=0)
     with pytest.raises(ValueError, match=r"fit must be 'workspace'.*or 'arm'"):
