@@ -13,6 +13,9 @@ exclude_patterns = ["**.ipynb_checkpoints", "_build"]
 nb_execution_mode = "off"  # the stored outputs, as committed
 nb_output_stderr = "show"
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "html_image"]
+# Markdown outputs (the check-yourself questions, their feedback) with the same MyST syntax as
+# the text: their $...$ mathematics typeset too.
+nb_render_markdown_format = "myst"
 myst_url_schemes = ["mailto", "http", "https"]
 suppress_warnings = ["mystnb.unknown_mime_type"]
 numfig = True
