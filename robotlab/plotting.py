@@ -14,6 +14,7 @@ True
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from itertools import pairwise
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -243,13 +244,76 @@ def posture_panels(arm: SerialArm, Q, titles: Sequence[str], path=None, columns:
 
 
 def plot_path(points, ax=None, label: str | None = None, *, xlabel: str | None = None,
-              ylabel: str | None = None, title: str | None = None, **line):
+              ylabel: str | None = None, title: str | None = None, arrows: int = 0, **line):
     """A path in the XY plane (the report's Figure 3): points of shape (N, >=2); the axes
-    labels default to X0, Y0."""
+    labels default to X0, Y0; ``arrows`` arrowheads spaced evenly along it show the direction
+    of travel."""
     points = np.asarray(points, dtype=float)
     ax = _axes(ax)
-    ax.plot(points[:, 0], points[:, 1], label=label, **line)
+    (drawn,) = ax.plot(points[:, 0], points[:, 1], label=label, **line)
+    if arrows:
+        path_arrows(ax, points, arrow_stops(points, arrows), color=drawn.get_color())
     return style_xy(ax, xlabel=xlabel, ylabel=ylabel, title=title)
+
+
+def arrow_stops(points, count: int) -> np.ndarray:
+    """Indices of ``count`` samples spaced evenly along the arc length of ``points`` (N, >=2),
+    at the middles of ``count`` equal stretches.
+
+    >>> arrow_stops([[0, 0], [1, 0], [2, 0], [3, 0], [4, 0]], 2).tolist()
+    [1, 3]
+    """
+    points = np.asarray(points, dtype=float)[:, :2]
+    length = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+    if length[-1] == 0:
+        return np.array([], dtype=int)
+    wanted = (np.arange(count) + 0.5) / count * length[-1]
+    return np.unique(np.searchsorted(length, wanted).clip(1, len(points) - 1))
+
+
+def path_arrows(ax, points, at, size: float = 14, **style) -> None:
+    """Arrowheads on the path ``points`` (N, >=2) at the sample indices ``at``, pointing the
+    way the path goes there (along its local direction)."""
+    points = np.asarray(points, dtype=float)[:, :2]
+    for i in np.atleast_1d(at):
+        before, after = points[max(i - 1, 0)], points[min(i + 1, len(points) - 1)]
+        if np.allclose(before, after):
+            continue
+        ax.annotate("", xy=after, xytext=before, arrowprops=dict(
+            arrowstyle="-|>", lw=0, mutation_scale=size, shrinkA=0, shrinkB=0,
+            color=style.get("color", "k")), zorder=5)
+
+
+def travel_panels(arm: SerialArm, Q, stops: Sequence[int], titles: Sequence[str],  # noqa: N803
+                  columns: int = 3, show_frames: bool = True):
+    """Small multiples of a trajectory Q (N, n): one panel per sample index of ``stops``, the
+    arm there (with its frames), the tool's path travelled so far solid with an arrow on each
+    stretch between stops, the rest of the path dotted; common limits fitted to the arm."""
+    Q = np.asarray(Q, dtype=float)  # noqa: N806
+    tool = arm.fk(Q)[:, :2, 3]
+    rows = -(-len(stops) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.6 * rows),
+                             layout="constrained", squeeze=False, sharex=True, sharey=True)
+    for k, (ax, stop, title) in enumerate(zip(axes.flat, stops, titles, strict=False)):
+        ax.plot(*tool.T, ":", color="0.6", lw=1)
+        ax.plot(*tool[: stop + 1].T, "-", color=PALETTE[3], lw=2)
+        middles = [(a + b) // 2 for a, b in pairwise(stops[:k + 1])]
+        path_arrows(ax, tool, middles, color=PALETTE[3])
+        ArmDrawing(arm, Q[stop], ax, show_frames=show_frames, label_frames=False)
+        ax.set_title(title, fontsize=10)
+        fit_view(ax, _origins(arm, Q), margin=0.08)
+    for ax in list(axes.flat)[len(stops):]:
+        ax.set_visible(False)
+    for ax in axes.flat:
+        ax.label_outer()
+    return fig
+
+
+def label_points(points, labels: Sequence[str], ax, offset=(6, 6), **text) -> None:
+    """Write ``labels`` beside ``points`` (N, >=2), e.g. the times at a path's waypoints."""
+    for point, label in zip(np.asarray(points, dtype=float), labels, strict=True):
+        ax.annotate(label, point[:2], xytext=offset, textcoords="offset points",
+                    **{"fontsize": 8, **text})
 
 
 def plot_points(points, ax=None, label: str | None = None, **scatter):
@@ -352,6 +416,28 @@ def _stacked(t, curves, labels: Sequence[str], axes=None, **line):
         axes[0].legend(loc="upper right", fontsize=8)
     axes[-1].set_xlabel("t [s]")
     return axes[0].figure
+
+
+def mark_limits(ax, limit: float, label: str) -> None:
+    """Dashed lines at +-``limit`` on a signal's axes (a velocity or acceleration limit)."""
+    for value in (limit, -limit):
+        ax.axhline(value, color="0.35", lw=1, ls=(0, (4, 3)), zorder=1)
+    ax.annotate(label, (1, limit), xycoords=("axes fraction", "data"), xytext=(-4, 3),
+                textcoords="offset points", ha="right", va="bottom", fontsize=8, color="0.35")
+
+
+def mark_impulses(ax, times: Sequence[float], label: str, up: Sequence[bool] = ()) -> None:
+    """Arrows at ``times`` leaving the top (or, where ``up`` is False, the bottom) of a signal's
+    axes: impulses, infinite values (a velocity jump's acceleration)."""
+    low, high = ax.get_ylim()
+    for k, instant in enumerate(times):
+        rising = up[k] if k < len(up) else True
+        start, end = (0.0, high) if rising else (0.0, low)
+        ax.annotate("", xy=(instant, end), xytext=(instant, start),
+                    arrowprops=dict(arrowstyle="-|>", color=PALETTE[0], lw=1.5))
+    ax.annotate(label, (float(np.mean(times)), high), xytext=(0, -4), textcoords="offset points",
+                ha="center", va="top", fontsize=8, color=PALETTE[0])
+    ax.set_ylim(low, high)
 
 
 def plot_joints(arm: SerialArm, t, Q, axes=None, unwrap: bool = False,  # noqa: N803

@@ -81,7 +81,7 @@ def text(expr) -> str:
 
 
 def _label(name) -> tuple[str, str]:
-    """(LaTeX, text) of a left-hand side given as a string of LaTeX or a sympy expression."""
+    """(LaTeX, text) of a side given as a string of LaTeX or a sympy expression (or number)."""
     if isinstance(name, str):
         return name, re.sub(r"[\\{}]", "", name)
     return latex(name), text(name)
@@ -190,3 +190,23 @@ class Derivation:
             start = f"{plain} = " if k == 0 else " " * len(plain) + " = "
             out.append(start + body + (f"    ({why})" if why else ""))
         return "\n".join(out)
+
+
+
+def system(equations: Sequence[Sequence[object]]) -> Display:
+    """Several equations aligned at their first equals sign, one a line (a set of conditions,
+    or what solving them gives). Each equation is a sequence of sides, ``(lhs, rhs)`` or a
+    chain ``(lhs, middle, rhs)``; a side is LaTeX (a string) or sympy.
+
+    >>> a0, a1, T = sp.symbols("a_0 a_1 T")
+    >>> system([("q(0)", a0, 1), ("q(T)", a0 + a1 * T, 2)])
+    q(0) = a_0 = 1
+    q(T) = T a_1 + a_0 = 2
+    """
+    if not equations or any(len(sides) < 2 for sides in equations):
+        raise ValueError("a system needs at least one equation, each of two or more sides")
+    lines = [[_label(side) for side in sides] for sides in equations]
+    tex = r" \\ ".join(f"{sides[0][0]} &= " + " = ".join(tex for tex, _ in sides[1:])
+                        for sides in lines)
+    return Display(rf"\begin{{aligned}} {tex} \end{{aligned}}",
+                   "\n".join(" = ".join(plain for _, plain in sides) for sides in lines))

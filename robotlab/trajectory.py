@@ -46,6 +46,20 @@ class Profile:
         raise ValueError(f"unknown profile {self.name!r}; expected linear, cubic, quintic or "
                          "trapezoid")
 
+    @property
+    def peaks(self) -> tuple[float, float]:
+        """(largest |velocity|, largest |acceleration|) of the normalized shape: a move of
+        distance D in time T peaks at ``peaks[0]·D/T`` and ``peaks[1]·D/T²``. The linear shape's
+        acceleration is infinite: its velocity jumps from 0 to D/T at the start and back at the end.
+
+        >>> CUBIC.peaks
+        (1.5, 6.0)
+        """
+        b = self.blend
+        return {"linear": (1.0, np.inf), "cubic": (1.5, 6.0),
+                "quintic": (15 / 8, 10 / np.sqrt(3)),
+                "trapezoid": (1 / (1 - b), 1 / (b * (1 - b)))}[self.name]
+
 
 def _trapezoid(s: np.ndarray, b: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if not 0 < b <= 0.5:
@@ -184,6 +198,10 @@ class JointProgram:
         """Joint accelerations at times t (per second squared)."""
         return self._evaluate(t, 2)
 
+    def motion(self, t, joint: int = 0) -> np.ndarray:
+        """Position, velocity and acceleration of one joint at times t: shape (len(t), 3)."""
+        return np.stack([self._evaluate(t, k)[:, joint] for k in range(3)], axis=-1)
+
 
 def tool_speed(arm: SerialArm, program: JointProgram, t) -> np.ndarray:
     """Speed of the tool point along a joint program at times t: |J_v(q(t)) q'(t)|, with J_v
@@ -230,3 +248,118 @@ def report_rectangle() -> JointProgram:
     sides = [Segment(5, {"y": -5}), Segment(5, {"x": 6}), Segment(5, {"y": 5}),
              Segment(5, {"x": 1})]
     return JointProgram([1.0, 5.0], sides, ["x", "y"])
+
+
+# --- the fastest move within velocity and acceleration limits --------------------------------
+
+SHAPES = ("trapezoid", "cubic", "quintic")
+
+
+@dataclass(frozen=True)
+class Timing:
+    """The fastest rest-to-rest move of ``distance`` with one profile within |velocity| <=
+    ``v_max`` and |acceleration| <= ``a_max``; ``binds`` says which limit sets ``duration``."""
+
+    profile: Profile
+    distance: float
+    duration: float
+    binds: str
+
+    def program(self, name: str = "q") -> JointProgram:
+        """The move as a one-joint program from 0 (sample it with ``motion(t)``)."""
+        return JointProgram([0.0], [Segment(self.duration, {name: self.distance})], [name],
+                            self.profile)
+
+
+def fastest(distance: float, v_max: float, a_max: float, shape: str = "trapezoid") -> Timing:
+    """The shortest duration of a rest-to-rest move of ``distance`` within the limits.
+
+    A trapezoid accelerates at ``a_max`` for v_max/a_max seconds, cruises at ``v_max`` and
+    brakes; if the move is too short to reach v_max (distance < v_max²/a_max) it is a triangle
+    that only the acceleration limit shapes. A cubic or quintic of duration T peaks at
+    ``peaks[0]·D/T`` and ``peaks[1]·D/T²``: T is the larger of the two times that meet a limit.
+
+    >>> timing = fastest(90, 30, 60)          # 90 deg at 30 deg/s and 60 deg/s²
+    >>> timing.duration, timing.binds, round(timing.profile.blend, 4)
+    (3.5, 'velocity and acceleration', 0.1429)
+    >>> fastest(90, 30, 60, "cubic").duration, fastest(90, 30, 60, "cubic").binds
+    (4.5, 'velocity')
+    """
+    if shape not in SHAPES:
+        raise ValueError(f"shape must be one of {', '.join(SHAPES)}, got {shape!r} (a linear "
+                         "move's acceleration is infinite: no finite a_max can be met)")
+    for name, value in (("distance", distance), ("v_max", v_max), ("a_max", a_max)):
+        if not np.isfinite(value):
+            raise ValueError(f"{name} must be finite, got {value}")
+    if not (v_max > 0 and a_max > 0):
+        raise ValueError(f"v_max and a_max must be positive, got v_max={v_max}, a_max={a_max}")
+    if distance == 0:
+        raise ValueError("distance must be nonzero: a move of 0 takes no time with any profile")
+    d = abs(float(distance))
+    if shape == "trapezoid":
+        if d >= v_max**2 / a_max:  # reaches v_max: ramp, cruise, ramp
+            duration = d / v_max + v_max / a_max
+            return Timing(trapezoid(v_max / a_max / duration), float(distance), duration,
+                          "velocity and acceleration")
+        return Timing(trapezoid(0.5), float(distance), float(2 * np.sqrt(d / a_max)),
+                      "acceleration")
+    profile = Profile(shape)
+    peak_v, peak_a = profile.peaks
+    by_velocity, by_acceleration = peak_v * d / v_max, float(np.sqrt(peak_a * d / a_max))
+    binds = "velocity" if by_velocity >= by_acceleration else "acceleration"
+    return Timing(profile, float(distance), max(by_velocity, by_acceleration), binds)
+
+
+# --- the polynomials' coefficients, derived symbolically --------------------------------------
+
+
+@dataclass(frozen=True)
+class RestToRest:
+    """A polynomial q(t) = a0 + a1 t + ... of ``degree`` 3 or 5 from q0 at rest to qf at rest in
+    time T: its ``conditions`` (name as LaTeX, expression, value) and their ``solution``
+    {a_k: expression}, written with the distance ``dq`` = qf - q0."""
+
+    degree: int
+    t: object
+    T: object
+    q0: object
+    qf: object
+    dq: object
+    coefficients: tuple
+    q: object
+    conditions: tuple
+    solution: dict
+
+    @property
+    def solved(self):
+        """(s, shape): q(t) solved, as q0 + dq·shape(s) in normalized time s = t/T."""
+        import sympy as sp
+
+        s = sp.Symbol("s")
+        return s, sp.expand((self.q.subs(self.solution).subs(self.t, s * self.T) - self.q0)
+                            / self.dq)
+
+
+def rest_to_rest(degree: int = 3) -> RestToRest:
+    """The cubic (degree 3: position and velocity at both ends) or quintic (degree 5: also
+    acceleration) solved from its boundary conditions with sympy.
+
+    >>> cubic = rest_to_rest(3)
+    >>> cubic.solution[cubic.coefficients[2]]
+    3*Δq/T**2
+    """
+    import sympy as sp
+
+    if degree not in (3, 5):
+        raise ValueError(f"degree must be 3 (cubic) or 5 (quintic), got {degree}")
+    t, T, q0, qf, dq = sp.symbols("t T q_0 q_f Δq", real=True)  # noqa: N806
+    a = sp.symbols(f"a_0:{degree + 1}", real=True)
+    q = sum(a_k * t**k for k, a_k in enumerate(a))
+    orders = range(degree // 2 + 1)  # 0, 1 (cubic) or 0, 1, 2 (quintic)
+    names = ("q", r"\dot q", r"\ddot q")
+    conditions = tuple((f"{names[k]}({end})", sp.diff(q, t, k).subs(t, at), value)
+                       for k in orders for end, at, value in
+                       (("0", 0, q0 if k == 0 else 0), ("T", T, qf if k == 0 else 0)))
+    solution = sp.solve([lhs - rhs for _, lhs, rhs in conditions], a, dict=True)[0]
+    solution = {k: sp.factor(v.subs(qf, q0 + dq)) for k, v in solution.items()}
+    return RestToRest(degree, t, T, q0, qf, dq, a, q, conditions, solution)

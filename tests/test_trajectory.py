@@ -130,3 +130,61 @@ def test_tool_speed_equals_finite_differences_of_fk(profile):
     moved = arm.fk(program.positions(t + h))[:, :3, 3] - arm.fk(program.positions(t - h))[:, :3, 3]
     np.testing.assert_allclose(tr.tool_speed(arm, program, t),
                                np.linalg.norm(moved, axis=1) / (2 * h), atol=1e-6)
+
+
+@pytest.mark.parametrize("profile", [tr.CUBIC, tr.QUINTIC, tr.trapezoid(0.2), tr.trapezoid(0.5)])
+def test_profile_peaks_are_the_sampled_maxima(profile):
+    _, vel, acc = profile(np.linspace(0, 1, 200001))
+    np.testing.assert_allclose(profile.peaks, (np.abs(vel).max(), np.abs(acc).max()), rtol=1e-6)
+    assert tr.LINEAR.peaks == (1.0, np.inf)
+
+
+@given(st.floats(-200, 200).filter(lambda d: abs(d) > 1e-3), st.floats(0.1, 100),
+       st.floats(0.1, 100), st.sampled_from(tr.SHAPES))
+def test_the_fastest_move_keeps_within_the_limits_and_touches_the_one_that_binds(d, v, a, shape):
+    timing = tr.fastest(d, v, a, shape)
+    t = np.linspace(0, timing.duration, 4001)
+    q, vel, acc = timing.program().motion(t).T
+    assert q[0] == 0 and q[-1] == pytest.approx(d)
+    peak_v, peak_a = np.abs(vel).max(), np.abs(acc).max()
+    assert peak_v <= v * (1 + 1e-9) and peak_a <= a * (1 + 1e-9)
+    touched = {"velocity": peak_v == pytest.approx(v, rel=1e-3),
+               "acceleration": peak_a == pytest.approx(a, rel=1e-3)}
+    assert all(touched[limit] for limit in timing.binds.split(" and "))  # so none is faster
+    # the trapezoid (bang-coast-bang) is the fastest of the three within the same limits
+    assert tr.fastest(d, v, a).duration <= timing.duration * (1 + 1e-12)
+
+
+def test_fastest_by_hand_and_its_errors():
+    # 90 deg at 30 deg/s, 60 deg/s²: ramps of 0.5 s (7.5 deg each), cruise 75 deg in 2.5 s
+    assert tr.fastest(90, 30, 60).duration == pytest.approx(3.5)
+    # 10 deg: v_max is never reached (10 < 30²/60 = 15), a triangle of 2·sqrt(10/60) s
+    timing = tr.fastest(10, 30, 60)
+    assert timing.binds == "acceleration" and timing.duration == pytest.approx(2 * (1 / 6) ** 0.5)
+    assert tr.fastest(90, 30, 60, "cubic").duration == pytest.approx(1.5 * 90 / 30)
+    assert tr.fastest(90, 300, 60, "quintic").duration == pytest.approx((10 / 3**0.5 * 1.5) ** 0.5)
+    with pytest.raises(ValueError, match="linear move's acceleration is infinite"):
+        tr.fastest(1, 1, 1, "linear")
+    with pytest.raises(ValueError, match="v_max and a_max must be positive"):
+        tr.fastest(1, 0, 1)
+    with pytest.raises(ValueError, match="distance must be nonzero"):
+        tr.fastest(0, 1, 1)
+    with pytest.raises(ValueError, match="a_max must be finite"):
+        tr.fastest(1, 1, np.inf)
+
+
+@pytest.mark.parametrize("degree", [3, 5])
+def test_the_symbolic_polynomials_are_the_numeric_coefficients_and_the_profiles(degree):
+    import sympy as sp
+
+    poly = tr.rest_to_rest(degree)
+    values = {poly.q0: 0.3, poly.dq: 1.7, poly.T: 2.5}
+    symbolic = [float(poly.solution[a].subs(values)) for a in poly.coefficients]
+    numeric = (tr.cubic_coefficients if degree == 3 else tr.quintic_coefficients)(0.3, 2.0, 2.5)
+    np.testing.assert_allclose(symbolic, numeric, atol=1e-12)
+    s, shape = poly.solved
+    grid = np.linspace(0, 1, 11)
+    profile = tr.CUBIC if degree == 3 else tr.QUINTIC
+    np.testing.assert_allclose(sp.lambdify(s, shape)(grid), profile(grid)[0], atol=1e-12)
+    with pytest.raises(ValueError, match="degree must be 3"):
+        tr.rest_to_rest(4)
