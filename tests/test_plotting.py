@@ -169,3 +169,47 @@ def test_dh_link_picture_puts_frame_i_where_the_link_transform_does():
     np.testing.assert_allclose(a_leg, [[0, 0, 0], [a, 0, 0]], atol=1e-12)
     # By hand: Rx(alpha) Tx(a) Rz(theta) Tz(d) puts the origin at (a, -d sin alpha, d cos alpha).
     np.testing.assert_allclose(d_leg[1], [a, -d * np.sin(alpha), d * np.cos(alpha)], atol=1e-12)
+
+
+def _arrows(ax):
+    """(tail, head) of every arrow annotation on ax."""
+    return [(np.array(a.xyann), np.array(a.xy)) for a in ax.texts
+            if getattr(a, "arrow_patch", None) is not None]
+
+
+def test_path_arrows_point_the_way_the_path_goes():
+    t = np.linspace(0, 1, 101)
+    half_circle = np.c_[np.cos(np.pi * t), np.sin(np.pi * t)]  # counter-clockwise
+    ax = pl.plot_path(half_circle, arrows=4)
+    arrows = _arrows(ax)
+    assert len(arrows) == 4
+    for tail, head in arrows:
+        direction = head - tail
+        assert tail[0] * direction[1] - tail[1] * direction[0] > 0  # counter-clockwise
+    assert pl.arrow_stops([[0, 0], [0, 0]], 3).size == 0  # a path that does not move: none
+
+
+def test_travel_panels_show_each_stop_with_the_path_so_far():
+    arm, program = rl.report_arm(), tr.report_program()
+    t = tr.report_times()
+    Q = program.positions(t)
+    stops = np.searchsorted(t, program.boundaries)
+    fig = pl.travel_panels(arm, Q, stops, [f"{b:g} s" for b in program.boundaries])
+    panels = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(panels) == 6 and [ax.get_title() for ax in panels][-1] == "25 s"
+    tool = arm.fk(Q)[:, :2, 3]
+    for k, ax in enumerate(panels):
+        travelled = ax.lines[1].get_xydata()
+        np.testing.assert_allclose(travelled[-1], tool[stops[k]], atol=1e-12)
+        assert len(_arrows(ax)) == k  # one arrow on each segment travelled
+        low, high = np.array([ax.get_xlim(), ax.get_ylim()]).T
+        assert np.all(tool >= low) and np.all(tool <= high)  # common limits hold the path
+
+
+def test_limits_and_impulses_are_marked():
+    ax = pl.plot_time(np.linspace(0, 1, 5), np.zeros(5), "v [deg/s]")
+    pl.mark_limits(ax, 2.0, "v_max")
+    assert sorted(line.get_ydata()[0] for line in ax.lines[1:]) == [-2.0, 2.0]
+    pl.mark_impulses(ax, [0.0, 1.0], "infinite", up=[True, False])
+    heads = [head for _, head in _arrows(ax)]
+    assert [h[0] for h in heads] == [0.0, 1.0] and heads[0][1] > 0 > heads[1][1]
