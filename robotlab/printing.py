@@ -124,7 +124,7 @@ def text(expr) -> str:
 
 
 def _label(name) -> tuple[str, str]:
-    """(LaTeX, text) of a left-hand side given as a string of LaTeX or a sympy expression."""
+    """(LaTeX, text) of a side given as a string of LaTeX or a sympy expression (or number)."""
     if isinstance(name, str):
         plain = re.sub(r"\\text\{([^}]*)\}", r"\1", name)
         return name, re.sub(r"[\\{}]", "", plain)
@@ -208,20 +208,27 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     return Display(tex_out, "\n".join(plain_out))
 
 
-def system(equations: Sequence[tuple[object, object]]) -> Display:
-    """Several equations ``lhs = rhs`` aligned at their = signs, long ones broken.
+def system(equations: Sequence[Sequence[object]]) -> Display:
+    """Several equations aligned at their first equals sign, one a line (a set of conditions,
+    or what solving them gives). Each equation is a sequence of sides, ``(lhs, rhs)`` or a
+    chain ``(lhs, middle, rhs)``; a side is LaTeX (a string), sympy or a number. A long last
+    side is broken over several lines.
 
-    >>> x = sp.Symbol("x")
-    >>> system([("a", x + 1), ("b", 2 * x)])
-    a = x + 1
-    b = 2 x
+    >>> a0, a1, T = sp.symbols("a_0 a_1 T")
+    >>> system([("q(0)", a0, 1), ("q(T)", a0 + a1 * T, 2)])
+    q(0) = a_0 = 1
+    q(T) = T a_1 + a_0 = 2
     """
+    if not equations or any(len(sides) < 2 for sides in equations):
+        raise ValueError("a system needs at least one equation, each of two or more sides")
     rows, plain = [], []
-    for lhs, rhs in equations:
-        tex, label = _label(lhs)
-        rows.append(r" \\ &\quad ".join([f"{tex} &= {latex_lines(rhs)[0]}",
-                                            *latex_lines(rhs)[1:]]))
-        plain.append(f"{label} = {text(rhs)}")
+    for sides in equations:
+        labels = [_label(side) for side in sides]
+        last = sides[-1]
+        pieces = [labels[-1][0]] if isinstance(last, str) else latex_lines(last)
+        head = f"{labels[0][0]} &= " + "".join(f"{tex} = " for tex, _ in labels[1:-1])
+        rows.append(r" \\ &\quad ".join([head + pieces[0], *pieces[1:]]))
+        plain.append(" = ".join(label for _, label in labels))
     return Display(r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}",
                    "\n".join(plain))
 
