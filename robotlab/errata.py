@@ -389,7 +389,8 @@ class AuditTable:
         out = []
         for entry in self.items:
             evidence = entry.proof() if entry.proof else None
-            proven = "—" if evidence is None else ("✓" if evidence.holds else "✗ NOT PROVEN")
+            proven = (NOTHING_TO_COMPUTE if evidence is None
+                      else ("✓" if evidence.holds else "✗ NOT PROVEN"))
             values = {"id": entry.id, "where": entry.where, "the report says": entry.quote,
                       "correct": entry.correct, "why": entry.why,
                       "verdict": VERDICTS[entry.verdict], "why it is right": entry.correct,
@@ -411,6 +412,8 @@ class AuditTable:
 
 # What a reader needs; the audit's bookkeeping (each item's "was": its number in earlier
 # audits) stays in the registry (Item.was) and out of the chapters' tables.
+# The 'proven' column of an item whose check is reading, not computing (wording, a convention).
+NOTHING_TO_COMPUTE = "— (read, not computed)"
 ERRATA_COLUMNS = ("id", "where", "the report says", "correct", "why", "proven")
 CHECKED_COLUMNS = ("id", "where", "verdict", "the report says", "why it is right", "proven")
 
