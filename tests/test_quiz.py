@@ -31,6 +31,20 @@ def test_every_chapter_asks_two_to_four_questions_each_with_an_answer_cell(chapt
         assert f'quiz.answer("{question_id}", None)' in twin
 
 
+@pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda c: c.number)
+def test_questions_are_numbered_in_reading_order(chapter):
+    ids = asked(chapter)
+    assert ids == [f"{chapter.number}.{k}" for k in range(1, len(ids) + 1)], ids
+
+
+@pytest.mark.parametrize("question", QUESTIONS.values(), ids=lambda q: q.id)
+def test_a_right_answers_explanation_does_not_repeat_right(question):
+    """The feedback starts with "Right." already: no "Right. Right: ..."."""
+    whys = [o.why for o in question.options if o.right] if isinstance(question, quiz.Choice) \
+        else [question.why]
+    assert not any(why.lower().startswith(("right", "correct")) for why in whys), whys
+
+
 @pytest.mark.parametrize("question", CHOICES, ids=lambda q: q.id)
 def test_a_choice_tells_right_from_wrong_and_says_why(question):
     for letter, option in zip(question.letters, question.options, strict=True):

@@ -16,6 +16,16 @@ def _null_space_dimension() -> int:
     return J.shape[1] - np.linalg.matrix_rank(J)
 
 
+def _damping_shrink() -> float:
+    """How many times shorter the damped step is than the pseudo-inverse step along a direction
+    of singular value 0.001, with damping 0.01 (J diagonal: its singular values are its entries)."""
+    from robotlab.resolved_rate import dls_step
+
+    J = np.diag([1.0, 0.001])  # noqa: N806
+    dx = np.array([0.0, 1.0])
+    return float(dls_step(J, dx, 0.0)[1] / dls_step(J, dx, 0.01)[1])
+
+
 def _report_yy() -> float:
     """The largest |yy| of the report's round trip (yy = P0(3))."""
     from robotlab import report_code
@@ -30,6 +40,21 @@ def _report_yy() -> float:
 QUESTIONS = (
     Number(
         "05.1",
+        r"The report's round trip computes P0 = T · P3 with T the matrix ${}^0_3T$ (listing "
+        "line 9) and P3 = [5 0 0 1]' (line 1), and keeps yy(k) = P0(3) (line 17). Before you read "
+        "on: what is the largest |yy| over the whole rectangle, whatever angles the IK gave?",
+        0, why="P0(3) is the z coordinate, and every posture of this planar arm has z = 0 "
+               r"(the third row of ${}^0_3T$ is [0 0 1 0]): the report's 'path' is the line "
+               "yy = 0 (erratum 3.M12). The y coordinate is P0(2).",
+        hint="Which coordinate is the third entry of a homogeneous point [x y z 1]', and what "
+             "is it for a planar arm?",
+        tolerance=1e-6, mistakes=(
+            (5, "5 is the x offset of the point P3 = [5 0 0 1]' in frame 3 (erratum 3.M9); "
+                "the third entry of P0 is z, not a length along x3."),
+            (10, "10 is the y extent of the rectangle; the report's yy is not y but z.")),
+        computed=_report_yy),
+    Number(
+        "05.2",
         "The planar task of the report's arm has three coordinates (x, y, ψ) and the arm five "
         "joints. At a posture where the 3 × 5 task Jacobian J has full rank, how many "
         "dimensions has its null space, the joint velocities that leave the tool at rest?",
@@ -45,28 +70,27 @@ QUESTIONS = (
             (0, "That would be a non-redundant arm (as many joints as task coordinates, as "
                 "the report's 3-joint problem to frame 3). Here there are two joints more.")),
         computed=_null_space_dimension),
-    Choice(
-        "05.2",
-        "Damped least squares minimises |J dq − dx|² + λ² |dq|². What does a larger damping "
-        "λ buy, and what does it cost?",
-        (Option("Smaller, bounded joint steps near a singularity, paid for by a tool that "
-                "lags behind the commanded dx (a tracking error).",
-                "Right: each singular value σ of J gets the gain σ/(σ² + λ²) instead of 1/σ. "
-                "Far from singularities (σ ≫ λ) nothing changes; near one the step stays "
-                "bounded by 1/(2λ) instead of blowing up, and the tool does not quite do what "
-                "was asked.", right=True),
-         Option("Exact tracking of dx at every posture, paid for by more computation.",
-                "The damped step is never exact when λ > 0: it trades some accuracy for "
-                "bounded joint speed. The cost is the same 3 × 3 solve whatever λ is."),
-         Option("It keeps d4 within its stroke [0, 5] m.",
-                "Damping shrinks every joint step alike; it knows nothing about limits. "
-                "Keeping d4 away from its ends is the job of the null-space objective (or "
-                "of a solver that projects onto the limits)."),
-         Option("Nothing: λ only matters when J is square.",
-                "It matters most for a redundant arm near a singularity, where J J^T is "
-                "nearly singular; for a square J the same damping applies."))),
-    Choice(
+    Number(
         "05.3",
+        "Near a singular posture one singular value of J has dropped to σ = 0.001, and the "
+        "damping is λ = 0.01. Along that direction, how many times smaller is the damped "
+        "least-squares joint step than the pseudo-inverse (least-norm) step?",
+        101, why="The pseudo-inverse's gain is 1/σ, the damped one σ/(σ² + λ²); their ratio "
+                 "is (σ² + λ²)/σ² = 1 + (λ/σ)² = 1 + 10² = 101. The joint step stays "
+                 "bounded, and the price is that the tool moves only 1/101 of what was asked "
+                 "in that direction: a tracking error, which the next step feeds back.",
+        hint="Divide the two gains, 1/σ and σ/(σ² + λ²), and simplify before you put numbers "
+             "in.",
+        tolerance=0.5, mistakes=(
+            (10, "10 is λ/σ; the ratio of the gains is 1 + (λ/σ)², with the square."),
+            (100, "Close: (λ/σ)² is 100, but the ratio is (σ² + λ²)/σ² = 1 + (λ/σ)²."),
+            (1, "That would hold for σ ≫ λ, far from a singularity; here σ is ten times "
+                "smaller than λ."),
+            (50, "50 = 1/(2λ) is the largest gain the damped step ever has (at σ = λ), not "
+                 "the ratio of the two gains at σ = 0.001.")),
+        computed=_damping_shrink),
+    Choice(
+        "05.4",
         "The tool is to go from pose A to pose B. One controller interpolates the joints "
         "linearly from IK(A) to IK(B); the other steps the tool along the line A-B by "
         "resolved rates. Which gives a straight tool path?",
@@ -78,21 +102,7 @@ QUESTIONS = (
                 "a circle about the base); their sum is a curve, not a line."),
          Option("Resolved-rate motion: it computes the joint step for each small piece of "
                 "the line.",
-                "Right: it inverts J along the path, so the tool is on the line at every "
-                "step (up to a small integration error); joint-space interpolation only "
-                "meets the line at its ends.", right=True))),
-    Number(
-        "05.4",
-        "The report's round trip keeps yy(k) = P0(3) of P0 = ⁰₃T · [5 0 0 1]ᵀ. What is the "
-        "largest |yy| over the whole rectangle, whatever angles the IK gave?",
-        0, why="P0(3) is the z coordinate, and every posture of this planar arm has z = 0 "
-               "(the third row of ⁰₃T is [0 0 1 0]): the report's 'path' is the line yy = 0 "
-               "(erratum 3.M12). The y coordinate is P0(2).",
-        hint="Which coordinate is the third entry of a homogeneous point, and what is it for "
-             "a planar arm?",
-        tolerance=1e-6, mistakes=(
-            (5, "5 is the x offset of the point P3 = [5 0 0 1]ᵀ in frame 3 (erratum 3.M9); "
-                "the third entry of P0 is z, not a length along x3."),
-            (10, "10 is the y extent of the rectangle; the report's yy is not y but z.")),
-        computed=_report_yy),
+                "It inverts J along the path, so the tool is on the line at every step (up "
+                "to a small integration error); joint-space interpolation only meets the "
+                "line at its ends.", right=True))),
 )
