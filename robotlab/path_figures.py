@@ -19,6 +19,7 @@ from collections.abc import Mapping, Sequence
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.lines import Line2D
 
 from . import plotting
 from .arm import SerialArm
@@ -58,10 +59,17 @@ def task_path(t, points, corners: Sequence[float] = (), title: str | None = None
     path = next(ax for ax in fig.axes if ax.get_legend() is not None)
     points = np.asarray(points, dtype=float)
     direction_arrows(path, points, count=8)
+    path.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)  # off the path
+    middle = points[:, :2].mean(axis=0)
+    path.set_ymargin(0.15)  # room for the labels
+    path.autoscale_view()
     for instant in corners:
         k = int(np.argmin(np.abs(np.asarray(t) - instant)))
-        path.annotate(f"t = {instant:g} s", points[k], xytext=(6, 6), textcoords="offset points",
-                      fontsize=8, color="0.3")
+        outwards = np.sign(points[k, :2] - middle)  # the label outside the corner
+        path.annotate(f"t = {instant:g} s", points[k, :2], xytext=tuple(8 * outwards),
+                      textcoords="offset points", fontsize=9, color="0.1",
+                      ha="left" if outwards[0] >= 0 else "right",
+                      va="bottom" if outwards[1] >= 0 else "top")
     for ax in fig.axes:
         if ax is not path:
             for instant in corners[1:]:
@@ -161,10 +169,31 @@ def _fit_all(arm: SerialArm, axes, Q, extra=None, margin: float = 0.12):  # noqa
         plotting.fit_view(ax, points, margin=margin)
 
 
+def arm_key(fig, path: bool = True):
+    """A legend below ``fig`` naming what :class:`robotlab.plotting.ArmDrawing` draws: the
+    links, the revolute joints, the slide's guide (a square at the origin of the frame before
+    the slide, frame 3 on the report's arm), the tool, and the dashed ``path``.
+
+    >>> len(arm_key(plt.figure()).get_texts())
+    5
+    """
+    handles = [Line2D([], [], color=plotting.LINK_COLOR, lw=3, label="links"),
+               Line2D([], [], ls="", marker="o", ms=8, mfc=plotting.JOINT_COLOR,
+                      mec=plotting.LINK_COLOR, mew=2, label="revolute joint"),
+               Line2D([], [], ls="", marker="s", ms=10, mfc="none", mec=plotting.SLIDE_COLOR,
+                      mew=2.5, label="slide guide (frame 3's origin)"),
+               Line2D([], [], ls="", marker="^", ms=9, color=plotting.TOOL_COLOR, label="tool")]
+    if path:
+        handles.append(Line2D([], [], color="0.7", lw=1, ls="--", label="tool path"))
+    return fig.legend(handles=handles, loc="outside lower center", ncols=len(handles),
+                      fontsize=8, frameon=False)
+
+
 def posture_grid(arm: SerialArm, Q, titles: Sequence[str], path=None, columns: int = 4,  # noqa: N803
                  title: str | None = None):
     """Small multiples: one posture a panel, common limits fitted to the arm, the tool
-    ``path`` dashed with arrows for the direction of travel and the tool's place on it."""
+    ``path`` dashed with arrows for the direction of travel and the tool's place on it, and
+    a key to the drawing below (:func:`arm_key`)."""
     fig = plotting.posture_panels(arm, Q, titles, path=path, columns=columns,
                                   show_frames=False)
     panels = [ax for ax in fig.axes if ax.get_visible()]
@@ -172,6 +201,7 @@ def posture_grid(arm: SerialArm, Q, titles: Sequence[str], path=None, columns: i
         for ax in panels:
             direction_arrows(ax, path, count=4)
     _fit_all(arm, panels, Q, path)
+    arm_key(fig, path=path is not None)
     if title is not None:
         fig.suptitle(title)
     return fig
@@ -181,7 +211,8 @@ def tool_paths(arm: SerialArm, motions: Mapping[str, np.ndarray], line=None, gho
                title: str | None = None):
     """Tool paths side by side, one panel a motion ({title: Q (N, n)}): the arm at the start
     and end, ``ghosts`` faint postures between, the tool path with arrows, and the straight
-    ``line`` (two points) dashed for comparison. Common limits fitted to the arms."""
+    ``line`` (two points, named A and B) dashed for comparison. Common limits fitted to the
+    arms."""
     fig, axes = plt.subplots(1, len(motions), figsize=(5 * len(motions), 5),
                              layout="constrained", squeeze=False)
     axes = list(axes.flat)
@@ -191,11 +222,14 @@ def tool_paths(arm: SerialArm, motions: Mapping[str, np.ndarray], line=None, gho
         tool = arm.fk(q)[:, :2, 3]
         for j in np.linspace(0, len(q) - 1, ghosts + 2).round().astype(int)[1:-1]:
             plotting.ArmDrawing(arm, q[j], ax, alpha=0.2)
-        plotting.ArmDrawing(arm, q[0], ax, label="start and end postures")
+        plotting.ArmDrawing(arm, q[0], ax, label="the arm at the start and at the end")
         plotting.ArmDrawing(arm, q[-1], ax)
         if line is not None:
             ends = np.asarray(line, dtype=float)[:, :2]
             ax.plot(*ends.T, color="k", ls="--", lw=1, label="the straight line")
+            for name_of_end, end in zip("AB", ends, strict=False):
+                ax.annotate(name_of_end, end, xytext=(8, 8), textcoords="offset points",
+                            fontsize=11, fontweight="bold", zorder=7)
         ax.plot(*tool.T, color=plotting.PALETTE[1 + k], lw=2.5, label="tool path")
         direction_arrows(ax, tool, count=4)
         ax.set_title(name)

@@ -75,6 +75,17 @@ def test_postures_are_small_multiples_on_common_limits_with_the_path():
     assert origins[:, 0].min() >= x0 and origins[:, 0].max() <= x1
     assert origins[:, 1].min() >= y0 and origins[:, 1].max() <= y1
     assert x1 - x0 < 2.5 * np.ptp(origins[:, 0]).max()  # fitted to the arm, not the workspace
+    key = [t.get_text() for t in fig.legends[0].get_texts()]  # what the marks are
+    assert key == ["links", "revolute joint", "slide guide (frame 3's origin)", "tool",
+                   "tool path"]
+
+
+def test_the_slide_guide_of_the_key_is_drawn_at_frame_3_s_origin():
+    q = np.array([0.4, 0.9, -0.3, 2.5, 0.2])
+    fig = pf.posture_grid(ARM, q[None], ["q"])
+    guide = next(line for line in fig.axes[0].lines if line.get_marker() not in ("o", "^", "None")
+                 and len(line.get_xdata()) == 1)
+    np.testing.assert_allclose(guide.get_xydata()[0], ARM.frames(q)[3, :2, 3], atol=1e-12)
 
 
 def test_tool_paths_side_by_side_draw_each_motion_with_the_line():
@@ -90,6 +101,22 @@ def test_tool_paths_side_by_side_draw_each_motion_with_the_line():
         labels = [line.get_label() for line in ax.lines]
         assert "the straight line" in labels and "tool path" in labels
         assert len(arrows(ax)) == 4
+        assert [t.get_text() for t in ax.texts if t.get_text()] == ["A", "B"]
+
+
+def test_the_task_path_s_legend_and_corner_labels_stay_off_the_path():
+    fig = pf.task_path(T, XY, corners=(0, 5, 10, 15))
+    path = next(ax for ax in fig.axes if ax.get_legend() is not None)
+    fig.canvas.draw()
+    legend = path.get_legend().get_window_extent()
+    assert legend.x0 > path.get_window_extent().x1  # beside the axes, not on the rectangle
+    (x0, x1), (y0, y1) = path.get_xlim(), path.get_ylim()
+    labels = [t for t in path.texts if t.get_text().startswith("t = ")]
+    assert len(labels) == 4
+    for label in labels:  # every corner label inside the axes, outside the rectangle
+        box = label.get_window_extent().transformed(path.transData.inverted())
+        assert x0 <= box.x0 and box.x1 <= x1 and y0 <= box.y0 and box.y1 <= y1
+        assert box.y0 >= 5 or box.y1 <= -5
 
 
 def test_the_round_trip_shows_the_report_s_line_beside_the_rectangle():
