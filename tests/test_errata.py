@@ -136,3 +136,21 @@ def test_checked_table_and_lookup_errors():
         errata.item("9.Z1")
     with pytest.raises(ValueError, match=r"3\.M1 has no proof"):
         errata.prove("3.M1")
+
+
+SHOWN_LISTING = re.compile(r"<code>tools/octave/(?P<name>[\w.]+\.m)</code>.*?```matlab\n"
+                           r"(?P<body>.*?)\n```", re.S)
+
+
+def test_listings_shown_in_the_chapters_are_the_transcriptions_line_for_line():
+    """A chapter that shows a listing (a ```matlab block naming its tools/octave/ file) shows
+    it whole, with the line numbers the errata ids cite."""
+    shown = []
+    for twin in sorted((ROOT / "notebooks").glob("*.md")):
+        for match in SHOWN_LISTING.finditer(twin.read_text(encoding="utf-8")):
+            name = match["name"]
+            expected = [f"{n:2d}  {line}".rstrip() for n, line in enumerate(
+                (LISTING_DIR / name).read_text(encoding="utf-8").splitlines(), 1)]
+            assert match["body"].split("\n") == expected, f"{twin.name}: {name}"
+            shown.append(name)
+    assert {"report_3_3_ik.m", "report_3_3_round_trip.m"} <= set(shown)

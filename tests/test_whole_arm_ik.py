@@ -113,3 +113,15 @@ def test_the_solution_set_is_empty_exactly_when_ik_tool_auto_raises(direction, p
 def test_tool_solutions_needs_an_arm_like_the_report_s():
     with pytest.raises(ValueError, match="one limited slide"):
         ik.tool_solutions(rl.planar_3r(), 1.0, 1.0, 0.0)
+
+
+def test_chapter_05_s_policy_on_the_rectangle_crosses_exactly_the_links_the_text_names():
+    """Chapter 05, section 4: with d4 = 2.5, theta5 = 0, psi = 0 the drawing crosses L1 with L4
+    and the tool link, and L2 with L4 (sampled as the chapter samples it)."""
+    from robotlab import trajectory
+
+    arm = rl.report_arm()
+    xy = trajectory.report_rectangle().positions(np.linspace(0, 20, 2001))
+    q_tool = arm.ik_tool(xy[:, 0], xy[:, 1], 0.0, [2.5, 0.0], branch=+1)
+    pairs = {pair for q in q_tool[::20] for pair in rl.self_collisions(arm, q)}
+    assert pairs == {("1-2", "4-5"), ("1-2", "5-tool"), ("2-3", "4-5")}
