@@ -138,10 +138,10 @@ def follow_line(arm, start, end, q0, *, duration: float = 10.0, steps: int = 400
     ``null_gain`` k > 0 adds the null-space step (I - J^+ J) k dt grad h, which pulls the
     joints with limits towards mid-stroke without moving the tool. grad h = -(q - mid) / span
     is a pure number, so k is in joint units per second (m/s for the slide), and a joint
-    pulled alone would relax with the time constant span / k; the tool's own motion and the
-    projector make the real relaxation slower; ``free`` lists the joints allowed to move (the others keep their value in
-    ``q0``). Joint limits are not enforced: the motion shows where the joints go
-    (:func:`robotlab.dls.solve_ik` is a solver that respects them).
+    pulled alone would relax with the time constant span / k (the tool's own motion and the
+    projector make the real relaxation slower). ``free`` lists the joints allowed to move
+    (the others keep their value in ``q0``). Joint limits are not enforced: the motion shows
+    where the joints go (:func:`robotlab.dls.solve_ik` is a solver that respects them).
     """
     for name, value in (("duration", duration), ("damping", damping),
                         ("null_gain", null_gain)):
