@@ -100,10 +100,12 @@ def _symbol(link: int, w: Wrench, n: int) -> str:
 def draw_free_body(arm: SerialArm, q, link: int, force=(0, 0, 0), moment=(0, 0, 0),
                    frame: str = "tool", masses: LinkMasses | None = None,
                    gravity=(0, 0, -9.81), ax=None, units: str = "N"):
-    """Link ``link`` cut free, in the arm's plane: the rest of the arm faded, the link bold,
+    """Link ``link`` cut free, in the arm's plane: the link bold and the view fitted to it
+    and its loads, the rest of the arm faded,
     each in-plane force an arrow at its point (length in proportion to its size) and each
-    z moment an arc (anticlockwise: positive; larger for a larger moment), listed in the
-    legend with who exerts it and its values. Returns the axes.
+    moment about the base z axis (the only one in the plane's picture) an arc (anticlockwise:
+    positive; larger for a larger moment), listed in the legend with who exerts it and its
+    values. Returns the axes.
 
     >>> ax = draw_free_body(__import__("robotlab").report_arm(), [0, 0, 0, 0, 0], 2, [0, 1, 0])
     >>> len(ax.patches)  # two forces, two moments
@@ -124,6 +126,7 @@ def draw_free_body(arm: SerialArm, q, link: int, force=(0, 0, 0), moment=(0, 0, 
     largest = max(np.linalg.norm(w.force[:2]) for w in acting) or 1.0
     scale = 0.3 * extent / largest
     strongest = max(abs(w.moment[2]) for w in acting) or 1.0
+    shown = [origins[link, :2][None, :], end[None, :2]]  # the view holds the link, its loads
     for k, w in enumerate(acting):
         color = plotting.PALETTE[4] if w.by == "gravity" else plotting.PALETTE[1 + 2 * k]
         tip = w.point[:2] + scale * w.force[:2]
@@ -137,11 +140,12 @@ def draw_free_body(arm: SerialArm, q, link: int, force=(0, 0, 0), moment=(0, 0, 
                         color=color, zorder=9)
         if abs(w.moment[2]) > 1e-12:
             size_of_moment = np.sqrt(abs(w.moment[2]) / strongest)  # arcs grow with |n_z|
-            _moment_arc(ax, w.point[:2], (0.04 + 0.08 * size_of_moment) * extent,
-                        w.moment[2] > 0, color)
-            label += f", moment $n_z$ = {w.moment[2]:+.3g} {units}·m"
+            radius = (0.04 + 0.08 * size_of_moment) * extent
+            _moment_arc(ax, w.point[:2], radius, w.moment[2] > 0, color)
+            shown.append(w.point[:2] + 1.6 * radius * np.array([[1, 1], [-1, -1]]))
+            label += f", moment about $z_0$: {w.moment[2]:+.3g} {units}·m"
         ax.plot([], [], "-", color=color, lw=2.5, label=label)  # its legend entry
-    every = np.vstack([origins[:, :2], *[w.point[:2] + scale * w.force[:2] for w in acting]])
-    plotting.fit_view(ax, every, margin=0.15)
+        shown.append(tip[None, :])
+    plotting.fit_view(ax, np.vstack(shown), margin=0.35)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), fontsize=9, frameon=False)
     return ax
