@@ -192,7 +192,19 @@ def test_symbolic_closed_form_equals_numeric():
 
 def test_self_collisions():
     assert rl.self_collisions(ARM, [0, np.pi / 2, 0, 5, 0]) == []
-    assert ("1-2", "5-tool") in rl.self_collisions(ARM, [0, 0, 0, 0, 0])
+    # At q = 0 every link lies on the X0 axis, as intervals of x (by hand from the DH table):
+    # link 1 [0, 8], link 2 [8, 16], the slide d4 of length 0, L4 back from 16 to 11, L5 from
+    # 11 to 7. L4 overlaps link 2 along [11, 16] (folded back at the zero-length slide, so a
+    # neighbour), L5 overlaps link 1 along [7, 8] and link 2 along [8, 11].
+    assert rl.self_collisions(ARM, [0, 0, 0, 0, 0]) == [("1-2", "5-tool"), ("2-3", "4-5"),
+                                                       ("2-3", "5-tool")]
+
+
+def test_a_neighbour_collides_only_when_folded_back_along_its_link():
+    arm = rl.planar_2r(8, 4)
+    assert rl.self_collisions(arm, [0.3, np.pi]) == [("1-2", "2-tool")]  # link 2 back on 1
+    for theta2 in (0.0, np.pi / 2, np.pi - 1e-3, -np.pi / 2):
+        assert rl.self_collisions(arm, [0.3, theta2]) == []
 
 
 def test_ik_tool_auto_reaches_every_reachable_pose_with_full_stroke():
