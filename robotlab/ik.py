@@ -683,7 +683,8 @@ def ik_tool_auto(arm, x, y, psi, fixed=None, branch: int = 1, *,
         raise _out_of_reach(closed, r3, searched=search)
     if check_limits and not (one and _within(closed.limits, columns)):
         require_within_limits(arm, _result(columns, one), 0,
-                              "the closed form's answer (try solve_ik)")
+                              "the closed form's answer (solve_ik searches within the "
+                              "limits)")
     return _result(columns, one)
 
 
@@ -736,7 +737,8 @@ def _within(limits, values) -> bool:
 
 def require_within_limits(arm, values, first: int, name: str) -> None:
     """Raise ValueError if ``values`` (..., k), joints first+1 .. first+k of ``arm``, leave
-    their joint limits; the message names the joint, the value and the limits."""
+    their joint limits; the message names every such joint, its value and its limits."""
+    broken = []
     for k, joint in enumerate(arm.dh.joints[first:first + values.shape[-1]]):
         if joint.limits is None:
             continue
@@ -746,9 +748,11 @@ def require_within_limits(arm, values, first: int, name: str) -> None:
         if outside.any():
             where = tuple(int(i) for i in np.argwhere(outside)[0])
             at = f" (at index {where})" if where else ""
-            raise ValueError(f"{name}: {arm.variables[first + k]} = {exact_text(column[where])}"
-                             f"{at} is outside its joint limits [{low:g}, {high:g}]; pass "
-                             "check_limits=False to solve with it anyway")
+            broken.append(f"{arm.variables[first + k]} = {exact_text(column[where])}{at} is "
+                          f"outside its joint limits [{low:g}, {high:g}]")
+    if broken:
+        raise ValueError(f"{name}: {' and '.join(broken)}; pass check_limits=False to solve "
+                         "with it anyway")
 
 
 @dataclass(frozen=True)

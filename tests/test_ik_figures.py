@@ -43,6 +43,11 @@ def test_limits_are_set_by_joint_name_and_checked_by_the_whole_arm_solver():
     np.testing.assert_allclose(limited.fk(q)[:2, 3], [10, 5], atol=1e-9)
     with pytest.raises(ValueError, match=r"theta2 = .* is outside its joint limits \[0, 2.61799\]"):
         limited.ik_tool_auto(10.0, 5.0, 0.3, branch=-1)
+    both = with_joint_limits(ARM, theta1=(-np.pi / 2, np.pi / 2), theta2=(0.0, np.radians(150)))
+    # elbow up: theta2 = -90 deg by the policy, theta1 = 101.25 deg; the refusal names both
+    with pytest.raises(ValueError, match=r"theta1 = 1\.767.* \[-1\.5708, 1\.5708\] and "
+                                         r"theta2 = -1\.5707.* \[0, 2\.61799\]"):
+        both.ik_tool_auto(10.0, 5.0, 0.3, branch=-1)
     with pytest.raises(ValueError, match="no joint named theta9; the joints are theta1, theta2"):
         with_joint_limits(ARM, theta9=(0, 1))
 
