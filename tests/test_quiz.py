@@ -65,3 +65,18 @@ def test_feedback_without_a_question_or_with_a_bad_definition_says_what_is_wrong
         quiz.ask("99.9")
     with pytest.raises(ValueError, match="exactly one option must be right"):
         quiz.Choice("x", "?", (quiz.Option("a", "no"), quiz.Option("b", "no")))
+
+
+def explanations(question) -> list[str]:
+    """What follows "Right. " or "Not quite. " in the feedback of ``question``."""
+    if isinstance(question, quiz.Choice):
+        return [option.why for option in question.options]
+    return [why for _, why in question.mistakes] + [question.why]
+
+
+@pytest.mark.parametrize("question", list(QUESTIONS.values()), ids=lambda q: q.id)
+def test_every_explanation_starts_a_sentence(question):
+    """The feedback reads "Not quite. That is ...", never "Not quite. that is ...": two
+    lower-case words cannot open it (a formula such as θ2 = 0 or dim null(J) may)."""
+    for why in explanations(question):
+        assert not re.match(r"[a-z]{2,} [a-z]+\b(?![(])", why), f"{question.id}: {why[:40]!r}"

@@ -61,8 +61,8 @@ QUESTIONS = (
                "90°: link 1 straight up, link 2 along X0 to the target).",
            hint="cos θ2 = (X0² + Y0² - L1² - L2²)/(2 L1 L2); the sign of θ2 is the branch, and "
                 "elbow up is branch -1",
-           mistakes=((90.0, "that is θ2 of the elbow-down branch (+1): elbow up has θ2 < 0."),
-                     (-1.5708, "the angle is right but in radians; the question asks for "
+           mistakes=((90.0, "That is θ2 of the elbow-down branch (+1): elbow up has θ2 < 0."),
+                     (-1.5708, "The angle is right but in radians; the question asks for "
                                "degrees."),
                      (0.0, "θ2 = 0 is the stretched arm, r = 16; here r = √128 ≈ 11.3 m."))),
     Choice("04.4", "For a target outside the reach, r > L1 + L2, what happens to the half-angle "
@@ -70,9 +70,11 @@ QUESTIONS = (
                Option("a² + b² - c² < 0: the square root is imaginary, and so are u and θ1; "
                       "no real posture exists.",
                       "a² + b² - c² = X0² + Y0² - c² = ((L1 + L2)² - r²)(r² - (L1 - L2)²) "
-                      "/ (4 L1²): negative exactly outside the annulus. That is how the "
-                      "report's code produces complex angles (3.M4), and why robotlab raises "
-                      "UnreachableError instead.", right=True),
+                      "/ (4 L1²): negative exactly outside the annulus, so any code built on "
+                      "this formula gets complex angles (MATLAB) or NaN (numpy) there; robotlab "
+                      "raises UnreachableError instead. (The report's complex angles, 3.M4, "
+                      "have another cause: its wrong radicand b² - a² - c² goes negative "
+                      "for many targets inside the reach, such as (6, 0).)", right=True),
                Option("a + c = 0, so u divides by zero.",
                       "a + c = 0 means θ1 = 180° is a root (u = tan 90° is infinite): a weak "
                       "point of the half-angle form anywhere in the reach, which atan2 avoids. "
