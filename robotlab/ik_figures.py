@@ -1,5 +1,5 @@
-"""The pictures of the inverse problem (chapter 04): the two elbows of the 2R sub-chain, frame
-3's reachable annulus with targets in and out of it, tool positions of random postures, and the
+"""The pictures of the inverse problem (chapter 04): the triangle behind the closed forms, the
+two elbows of the 2R sub-chain, frame 3's reachable annulus with targets in and out of it, tool positions of random postures, and the
 targets that joint limits take away. Each function draws one figure and returns it; the
 solving is :mod:`robotlab.ik`'s.
 
@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.lines import Line2D
-from matplotlib.patches import Patch, Wedge
+from matplotlib.patches import Arc, Patch, Polygon, Wedge
 
 from . import ik
 from .arm import SerialArm
@@ -55,6 +55,66 @@ def solution_count(arm: SerialArm, x: float, y: float) -> float:
     return 1 if np.allclose(up[:2], down[:2], atol=1e-9) else 2
 
 
+def _angle_mark(ax, centre, start: float, stop: float, radius: float, label: str, color,
+                pad: float = 1.25, at: float = 0.5) -> None:
+    """An arc at ``centre`` from angle ``start`` to ``stop`` (radians, counter-clockwise),
+    labelled ``pad`` times the radius out, the fraction ``at`` of the way along the arc."""
+    low, high = sorted((start, stop))
+    ax.add_patch(Arc(centre, 2 * radius, 2 * radius, theta1=np.degrees(low),
+                     theta2=np.degrees(high), color=color, lw=1.4, zorder=4))
+    middle = low + at * (high - low)
+    ax.text(*(np.asarray(centre) + pad * radius * np.array([np.cos(middle), np.sin(middle)])),
+            label, color=color, fontsize=11, ha="center", va="center", zorder=6)
+
+
+def plot_elbow_triangle(arm: SerialArm, target=(5.0, 12.0), *, size: float = 5.6):
+    """The triangle base O, elbow E, frame 3's origin P of the elbow-down solution (branch
+    +1) for ``target`` (x, y): sides L1, L2 and r, the interior angle pi - theta2 at the
+    elbow (law of cosines) and theta2 outside it, and the right triangle over the line of link
+    1 (legs L1 + L2 cos theta2 and L2 sin theta2) that gives beta, with theta1 = gamma - beta
+    and gamma = atan2(Y0, X0)."""
+    x, y = target
+    L1, L2 = arm.planar_links  # noqa: N806
+    theta1, theta2 = ik.ik_frame3(arm, x, y, 0.0, branch=1)[:2]
+    gamma, beta = np.arctan2(y, x), np.arctan2(L2 * np.sin(theta2), L1 + L2 * np.cos(theta2))
+    along = np.array([np.cos(theta1), np.sin(theta1)])
+    base, elbow, end = np.zeros(2), L1 * along, np.array([x, y], dtype=float)
+    foot = (L1 + L2 * np.cos(theta2)) * along  # P projected onto the line of link 1
+    fig, ax = plt.subplots(figsize=(size, size), layout="constrained")
+    link, build = BRANCH_COLORS[1], "0.45"
+    ax.plot(*np.c_[base, elbow, end], "-o", color=link, lw=3, ms=7, mfc="white", zorder=3)
+    ax.plot(*np.c_[base, end], ":", color="0.25", lw=1.5, zorder=2)
+    ax.plot(*np.c_[elbow, foot, end], "--", color=build, lw=1.2, zorder=2)
+    ax.plot([0, 1.05 * max(x, foot[0])], [0, 0], "-", color=build, lw=0.8, zorder=1)
+    ax.plot([x], [y], **TARGET_STYLE)
+    normal = np.array([-along[1], along[0]])  # from link 1 towards P
+    ax.add_patch(Polygon([foot - 0.5 * along, foot - 0.5 * along + 0.5 * normal,
+                          foot + 0.5 * normal], closed=False, fill=False, color=build, lw=1))
+    text = dict(fontsize=11, ha="center", va="center", zorder=6)
+    ax.text(*(elbow / 2 - 0.9 * normal), "$L_1$", color=link, **text)
+    ax.text(*((elbow + end) / 2 + 0.8 * np.array([np.cos(theta1 + theta2 - np.pi / 2),
+                                                   np.sin(theta1 + theta2 - np.pi / 2)])),
+            "$L_2$", color=link, **text)
+    ax.text(*(end / 2 + 0.9 * np.array([-np.sin(gamma), np.cos(gamma)])), "$r$", **text)
+    ax.text(*((elbow + foot) / 2 - 1.3 * normal), r"$L_2\cos\theta_2$", color=build, **text)
+    ax.text(*((foot + end) / 2 + 1.6 * along), r"$L_2\sin\theta_2$", color=build, **text)
+    for point, name, offset in ((base, "O", (-14, -10)), (elbow, "E", (6, -14)),
+                                (end, "P", (10, 6))):
+        ax.annotate(name, point, xytext=offset, textcoords="offset points", fontsize=12,
+                    fontweight="bold")
+    _angle_mark(ax, base, 0, theta1, 2.2, r"$\theta_1$", PALETTE[0], pad=1.35)
+    _angle_mark(ax, base, theta1, gamma, 3.6, r"$\beta$", PALETTE[2], pad=1.2)
+    _angle_mark(ax, base, 0, gamma, 5.4, r"$\gamma$", "0.25", pad=1.1, at=0.2)
+    _angle_mark(ax, elbow, theta1, theta1 + theta2, 1.5, r"$\theta_2$", PALETTE[0], pad=1.6)
+    _angle_mark(ax, elbow, theta1 + theta2, theta1 + np.pi, 1.1, r"$\pi-\theta_2$",
+                PALETTE[2], pad=2.3)
+    fit_view(ax, [base, elbow, end, foot], margin=0.2)
+    style_xy(ax, title=f"elbow down, target ({x:g}, {y:g}) m: θ1 = γ − β\n"
+                       f"γ = {np.degrees(gamma):.1f}°, β = {np.degrees(beta):.1f}°, "
+                       f"θ1 = {np.degrees(theta1):.1f}°, θ2 = {np.degrees(theta2):.1f}°")
+    return fig
+
+
 def plot_elbow_branches(arm: SerialArm, target, *, size: float = 4.3):
     """Both solutions of the 2R sub-chain (links L1, L2) for frame 3 at ``target`` (x, y,
     phi): one panel per elbow (left: up, branch -1; right: down, branch +1), the other elbow
@@ -79,8 +139,8 @@ def plot_elbow_branches(arm: SerialArm, target, *, size: float = 4.3):
         ax.plot([x], [y], **TARGET_STYLE)
         elbow = chain.frames(q[:2])[2, :2, 3]
         above = elbow[1] >= y / 2  # the label on the side away from the base-target line
-        ax.annotate(f"elbow, θ2 = {np.degrees(q[1]):+.1f}°", elbow, xytext=(0, 14 if above
-                    else -14), textcoords="offset points", fontsize=9, ha="center",
+        ax.annotate(f"elbow\nθ2 = {np.degrees(q[1]):+.1f}°", elbow, xytext=(0, 12 if above
+                    else -12), textcoords="offset points", fontsize=9, ha="center",
                     va="bottom" if above else "top", color=BRANCH_COLORS[branch])
         fit_view(ax, np.vstack([drawn, [[0, 0]]]), margin=0.45)
         ax.set_title(f"{ik.elbow_name(branch)}: branch {branch:+d} (θ2 "

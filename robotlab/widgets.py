@@ -299,11 +299,14 @@ class IKExplorer(Explorer):
                  for b in (1, -1)]
         self.drawings = [plotting.ArmDrawing(arm, q0, self.ax, color=c, label=name)
                          for c, name in zip(colors, names, strict=False)]
+        (self.marker,) = self.ax.plot([], [], "*", ms=16, color="k", zorder=5, label="target")
         if self.closed_form:  # branch -1 dashed over branch +1: both readable where they meet
             self.drawings[1].links.set_linestyle((0, (4, 2)))
-            self.view.figure.legend(handles=[d.links for d in self.drawings], fontsize=8,
-                                    loc="outside lower center", ncols=2)
-        (self.marker,) = self.ax.plot([], [], "*", ms=16, color="k", zorder=5)
+            self.drawings[0].tool.set_label("tool")
+            self.view.figure.legend(handles=[*(d.links for d in self.drawings),
+                                             self.drawings[0].tool, self.marker], fontsize=8,
+                                    loc="outside lower center", ncols=4, columnspacing=1.0,
+                                    handlelength=1.6)
         self.ax.set_title(f"IK: {arm.name}")
         self.view.moving([a for d in self.drawings for a in d.artists()] + [self.marker])
         # Whole numbers, so 0.1 steps land on round values; widened for a target beyond reach.

@@ -111,6 +111,38 @@ def test_elbow_picture_has_one_elbow_a_panel_and_the_target_on_top():
         assert star.get_zorder() > max(line.get_zorder() for line in links)
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "elbow up (branch -1)" in labels and "elbow down (branch +1)" in labels
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:  # the elbow labels stay inside their panels
+        (label,) = [t for t in ax.texts if t.get_text().startswith("elbow")]
+        box, frame = label.get_window_extent(renderer), ax.get_window_extent(renderer)
+        assert frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 <= box.y1 <= \
+            frame.y1, label.get_text()
+    plt.close(fig)
+
+
+def test_triangle_picture_is_the_law_of_cosines_and_theta1_is_gamma_minus_beta():
+    fig = ik_figures.plot_elbow_triangle(ARM, (5.0, 12.0))
+    (ax,) = fig.axes
+    (chain,) = [line.get_xydata() for line in ax.lines if len(line.get_xydata()) == 3
+                and line.get_linestyle() == "-"]
+    base, elbow, end = chain
+    np.testing.assert_allclose([np.linalg.norm(elbow - base), np.linalg.norm(end - elbow),
+                                np.linalg.norm(end)], [8, 8, 13])  # r = sqrt(25 + 144)
+    # The interior angle at the elbow, from the drawing, and the law of cosines with it.
+    inner = np.arccos((base - elbow) @ (end - elbow) / 64)
+    assert 13**2 == pytest.approx(64 + 64 - 2 * 64 * np.cos(inner))
+    theta1, theta2 = ARM.ik_frame3(5.0, 12.0, 0.0, branch=1)[:2]
+    assert inner == pytest.approx(np.pi - theta2)
+    # The right triangle over link 1's line: legs L1 + L2 cos theta2 and L2 sin theta2.
+    (legs,) = [line.get_xydata() for line in ax.lines if line.get_linestyle() == "--"]
+    foot = legs[1]
+    assert np.linalg.norm(foot) == pytest.approx(8 + 8 * np.cos(theta2))
+    assert np.linalg.norm(end - foot) == pytest.approx(8 * np.sin(theta2))
+    gamma = np.arctan2(12, 5)
+    beta = np.arctan2(np.linalg.norm(end - foot), np.linalg.norm(foot))  # at the base, O
+    assert theta1 == pytest.approx(gamma - beta)
+    for name, value in (("γ", gamma), ("β", beta), ("θ1", theta1), ("θ2", theta2)):
+        assert f"{name} = {np.degrees(value):.1f}°" in ax.get_title()
     plt.close(fig)
 
 
@@ -155,4 +187,7 @@ def test_ik_explorer_tells_the_branches_apart():
     assert down.links.get_linestyle() == "-" and up.links.get_linestyle() != "-"
     assert down.links.get_color() != up.links.get_color()
     assert [t.get_text() for t in explorer.view.figure.legends[0].get_texts()] == \
-        ["branch +1 (elbow down)", "branch -1 (elbow up)"]
+        ["branch +1 (elbow down)", "branch -1 (elbow up)", "tool", "target"]
+    tool, target = explorer.view.figure.legends[0].legend_handles[2:]
+    assert tool.get_marker() == down.tool.get_marker() == "^"  # the tool's triangle
+    assert target.get_marker() == explorer.marker.get_marker() == "*"
