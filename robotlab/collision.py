@@ -2,11 +2,11 @@
 
 Each link is the segment between successive frame origins (base, 1..n, tool), named by the
 frames it joins: for the report's arm '1-2' is link 1 (L1), '2-3' link 2 (L2), '3-4' the slide
-d4 (absent at d4 = 0), '4-5' the link L4 and '5-tool' the tool link L5. Two links that are not neighbours in the chain
-collide when their segments intersect or overlap; two neighbours, which always share their
-joint, collide when the second folds back along the first. Real links lie in different layers
-along z, so this check is conservative: it flags every posture where the drawing crosses
-itself.
+d4 (absent at d4 = 0), '4-5' the link L4 and '5-tool' the tool link L5. Two links that are not
+neighbours in the chain collide when their segments intersect or overlap; two neighbours,
+which always share their joint, collide when the second folds back along the first. Real
+links lie in different layers along z, so this check is conservative: it flags every posture
+where the drawing crosses itself.
 
 >>> from robotlab import report_arm
 >>> self_collisions(report_arm(), [0, 0, 0, 0, 0])  # L4 back along link 2, L5 over 1, 2

@@ -130,7 +130,7 @@ def test_triangle_picture_is_the_law_of_cosines_and_theta1_is_gamma_minus_beta()
                                 np.linalg.norm(end)], [8, 8, 13])  # r = sqrt(25 + 144)
     # The interior angle at the elbow, from the drawing, and the law of cosines with it.
     inner = np.arccos((base - elbow) @ (end - elbow) / 64)
-    assert 13**2 == pytest.approx(64 + 64 - 2 * 64 * np.cos(inner))
+    assert 64 + 64 - 2 * 64 * np.cos(inner) == pytest.approx(13**2)
     theta1, theta2 = ARM.ik_frame3(5.0, 12.0, 0.0, branch=1)[:2]
     assert inner == pytest.approx(np.pi - theta2)
     # The right triangle over link 1's line: legs L1 + L2 cos theta2 and L2 sin theta2.
