@@ -1,7 +1,7 @@
 """The pictures of the inverse problem (chapter 04): the triangle behind the closed forms, the
 two elbows of the 2R sub-chain, frame 3's reachable annulus with targets in and out of it,
-tool positions of random postures, and the targets that joint limits take away. Each function draws one figure and returns it; the
-solving is :mod:`robotlab.ik`'s.
+tool positions of random postures, and the targets that joint limits take away. Each function
+draws one figure and returns it; the solving is :mod:`robotlab.ik`'s.
 
 >>> from robotlab import report_arm
 >>> solution_count(report_arm(), 16.0, 0.0), solution_count(report_arm(), 5.0, 9.0)
