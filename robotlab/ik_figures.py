@@ -108,10 +108,10 @@ def plot_elbow_triangle(arm: SerialArm, target=(5.0, 12.0), *, size: float = 5.6
     _angle_mark(ax, elbow, theta1, theta1 + theta2, 1.5, r"$\theta_2$", PALETTE[0], pad=1.6)
     _angle_mark(ax, elbow, theta1 + theta2, theta1 + np.pi, 1.1, r"$\pi-\theta_2$",
                 PALETTE[2], pad=2.3)
-    fit_view(ax, [base, elbow, end, foot], margin=0.2)
     style_xy(ax, title=f"elbow down, target ({x:g}, {y:g}) m: θ1 = γ − β\n"
                        f"γ = {np.degrees(gamma):.1f}°, β = {np.degrees(beta):.1f}°, "
                        f"θ1 = {np.degrees(theta1):.1f}°, θ2 = {np.degrees(theta2):.1f}°")
+    fit_view(ax, [base, elbow, end, foot], margin=0.2)
     return fig
 
 
