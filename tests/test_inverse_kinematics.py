@@ -190,6 +190,23 @@ def test_symbolic_closed_form_equals_numeric():
             assert theta1_value == pytest.approx(q[0], abs=1e-12)
 
 
+@pytest.mark.parametrize("length2", [8.0, 4.0])
+def test_the_plus_half_angle_root_of_theta1_is_elbow_up(length2):
+    """Chapter 04's pairing: theta1 = 2 atan((Y0 + sqrt(X0^2 + Y0^2 - c^2)) / (X0 + c)) is the
+    elbow-up (branch -1) theta1, the - root the elbow-down one, anywhere inside the reach."""
+    arm = rl.report_arm(L2=length2)
+    inner, outer = abs(8 - length2), 8 + length2
+    rng = np.random.default_rng(7)
+    radius = np.sqrt(rng.uniform((inner + 1e-3)**2, (outer - 1e-3)**2, 500))
+    angle = rng.uniform(-np.pi, np.pi, 500)
+    x, y = radius * np.cos(angle), radius * np.sin(angle)
+    c = (radius**2 + 64 - length2**2) / 16
+    for sign, branch in ((1, -1), (-1, 1)):
+        half_angle = 2 * np.arctan((y + sign * np.sqrt(radius**2 - c**2)) / (x + c))
+        np.testing.assert_allclose(ik.wrap(half_angle - arm.ik_frame3(x, y, 0.0, branch)[..., 0]),
+                                   0, atol=1e-9)
+
+
 def test_self_collisions():
     assert rl.self_collisions(ARM, [0, np.pi / 2, 0, 5, 0]) == []
     # At q = 0 every link lies on the X0 axis, as intervals of x (by hand from the DH table):
