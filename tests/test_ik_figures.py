@@ -43,6 +43,11 @@ def test_limits_are_set_by_joint_name_and_checked_by_the_whole_arm_solver():
     np.testing.assert_allclose(limited.fk(q)[:2, 3], [10, 5], atol=1e-9)
     with pytest.raises(ValueError, match=r"theta2 = .* is outside its joint limits \[0, 2.61799\]"):
         limited.ik_tool_auto(10.0, 5.0, 0.3, branch=-1)
+    both = with_joint_limits(ARM, theta1=(-np.pi / 2, np.pi / 2), theta2=(0.0, np.radians(150)))
+    # elbow up: theta2 = -90 deg by the policy, theta1 = 101.25 deg; the refusal names both
+    with pytest.raises(ValueError, match=r"theta1 = 1\.767.* \[-1\.5708, 1\.5708\] and "
+                                         r"theta2 = -1\.5707.* \[0, 2\.61799\]"):
+        both.ik_tool_auto(10.0, 5.0, 0.3, branch=-1)
     with pytest.raises(ValueError, match="no joint named theta9; the joints are theta1, theta2"):
         with_joint_limits(ARM, theta9=(0, 1))
 
@@ -106,6 +111,38 @@ def test_elbow_picture_has_one_elbow_a_panel_and_the_target_on_top():
         assert star.get_zorder() > max(line.get_zorder() for line in links)
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "elbow up (branch -1)" in labels and "elbow down (branch +1)" in labels
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:  # the elbow labels stay inside their panels
+        (label,) = [t for t in ax.texts if t.get_text().startswith("elbow")]
+        box, frame = label.get_window_extent(renderer), ax.get_window_extent(renderer)
+        assert frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 <= box.y1 <= \
+            frame.y1, label.get_text()
+    plt.close(fig)
+
+
+def test_triangle_picture_is_the_law_of_cosines_and_theta1_is_gamma_minus_beta():
+    fig = ik_figures.plot_elbow_triangle(ARM, (5.0, 12.0))
+    (ax,) = fig.axes
+    (chain,) = [line.get_xydata() for line in ax.lines if len(line.get_xydata()) == 3
+                and line.get_linestyle() == "-"]
+    base, elbow, end = chain
+    np.testing.assert_allclose([np.linalg.norm(elbow - base), np.linalg.norm(end - elbow),
+                                np.linalg.norm(end)], [8, 8, 13])  # r = sqrt(25 + 144)
+    # The interior angle at the elbow, from the drawing, and the law of cosines with it.
+    inner = np.arccos((base - elbow) @ (end - elbow) / 64)
+    assert 64 + 64 - 2 * 64 * np.cos(inner) == pytest.approx(13**2)
+    theta1, theta2 = ARM.ik_frame3(5.0, 12.0, 0.0, branch=1)[:2]
+    assert inner == pytest.approx(np.pi - theta2)
+    # The right triangle over link 1's line: legs L1 + L2 cos theta2 and L2 sin theta2.
+    (legs,) = [line.get_xydata() for line in ax.lines if line.get_linestyle() == "--"]
+    foot = legs[1]
+    assert np.linalg.norm(foot) == pytest.approx(8 + 8 * np.cos(theta2))
+    assert np.linalg.norm(end - foot) == pytest.approx(8 * np.sin(theta2))
+    gamma = np.arctan2(12, 5)
+    beta = np.arctan2(np.linalg.norm(end - foot), np.linalg.norm(foot))  # at the base, O
+    assert theta1 == pytest.approx(gamma - beta)
+    for name, value in (("γ", gamma), ("β", beta), ("θ1", theta1), ("θ2", theta2)):
+        assert f"{name} = {np.degrees(value):.1f}°" in ax.get_title()
     plt.close(fig)
 
 
@@ -150,4 +187,7 @@ def test_ik_explorer_tells_the_branches_apart():
     assert down.links.get_linestyle() == "-" and up.links.get_linestyle() != "-"
     assert down.links.get_color() != up.links.get_color()
     assert [t.get_text() for t in explorer.view.figure.legends[0].get_texts()] == \
-        ["branch +1 (elbow down)", "branch -1 (elbow up)"]
+        ["branch +1 (elbow down)", "branch -1 (elbow up)", "tool", "target"]
+    tool, target = explorer.view.figure.legends[0].legend_handles[2:]
+    assert tool.get_marker() == down.tool.get_marker() == "^"  # the tool's triangle
+    assert target.get_marker() == explorer.marker.get_marker() == "*"
