@@ -19,6 +19,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Sequence
 
+import numpy as np
 import sympy as sp
 
 # A matrix is printed as one bmatrix when its widest row, counted in plain-text characters of
@@ -53,13 +54,19 @@ def shorthand(expr):
     -c1 + s123
     """
     expr = sp.sympify(expr)
+    replacements = _shorthand_symbols(expr)
+    return expr.xreplace(replacements) if replacements else expr
+
+
+def _shorthand_symbols(expr) -> dict:
+    """{sin/cos call: its shorthand symbol} for every call in ``expr`` that has one."""
     replacements = {}
     for function, letter in ((sp.cos, "c"), (sp.sin, "s")):
         for call in expr.atoms(function):
             indices = _angle_indices(call.args[0])
             if indices:
                 replacements[call] = sp.Symbol(f"{letter}{indices}")
-    return expr.xreplace(replacements) if replacements else expr
+    return replacements
 
 
 def _short_latex(name: str) -> str:
@@ -81,9 +88,15 @@ def text(expr) -> str:
 
 
 def _label(name) -> tuple[str, str]:
-    """(LaTeX, text) of a left-hand side given as a string of LaTeX or a sympy expression."""
+    r"""(LaTeX, text) of a left-hand side given as a string of LaTeX or a sympy expression.
+
+    >>> _label(r"{}^0_{\mathrm{tool}}T\,(q)")[1]
+    '^0_toolT (q)'
+    """
     if isinstance(name, str):
-        return name, re.sub(r"[\\{}]", "", name)
+        plain = re.sub(r"\\(mathrm|text|operatorname)\b", "", name)
+        plain = re.sub(r"\\[,;: ]|\\q?quad\b", " ", plain)
+        return name, re.sub(r"[\\{}]", "", plain)
     return latex(name), text(name)
 
 
@@ -110,6 +123,24 @@ def show(lhs, rhs=None) -> Display:
     return Display(f"{tex} = {latex(rhs)}", f"{plain} = {text(rhs)}")
 
 
+def numeric(values, digits: int = 4):
+    """A sympy matrix of numbers as the course prints them: whole numbers exact, others with
+    ``digits`` decimals (MATLAB's ``format short``), float noise and -0 gone.
+
+    >>> numeric([[1.0, -2e-17], [0.5, 7.423612]])
+    Matrix([
+    [  1,      0],
+    [0.5, 7.4236]])
+    """
+    def number(x: float):
+        if abs(x - round(x)) < 10.0 ** -(digits + 6):
+            return sp.Integer(round(x))
+        written = f"{x:.{digits}f}".rstrip("0")
+        return sp.Float(written, len(written.lstrip("-").replace(".", "").lstrip("0")) or 1)
+
+    return sp.Matrix(np.asarray(values, dtype=float)).applyfunc(lambda e: number(float(e)))
+
+
 def _width(entries: Iterable) -> int:
     return sum(len(text(e)) + 2 for e in entries)
 
@@ -118,7 +149,7 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     """The matrix ``M`` as ``name = [...]``. When a row would be wider than
     :data:`ROW_BUDGET` characters, its long entries are named (``entry`` with the row and
     column, by default the name's first capital in lower case: ``t_{14}``) and written out
-    one a line below the matrix.
+    one a line below the matrix. A numpy array prints through :func:`numeric`.
 
     >>> t1 = sp.Symbol("theta1")
     >>> matrix("R", sp.Matrix([[sp.cos(t1), -sp.sin(t1)], [sp.sin(t1), sp.cos(t1)]]))
@@ -128,7 +159,7 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     T = [[1, t12]]
       t12 = x^7 + 7 x^6 + 21 x^5 + 35 x^4 + 35 x^3 + 21 x^2 + 7 x + 1
     """
-    M = sp.Matrix(M)  # noqa: N806
+    M = numeric(M) if isinstance(M, np.ndarray) else sp.Matrix(M)  # noqa: N806
     tex, plain = _label(name)
     capitals = re.findall(r"[A-Z]", plain) or re.findall(r"[A-Za-z]", plain) or ["m"]
     letter = entry or capitals[0].lower()
@@ -159,6 +190,19 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     return Display(tex_out, "\n".join(plain_out))
 
 
+def beside(*shown: Display | Derivation) -> Display:
+    """Several displays on one line (LaTeX) with a gap between them, e.g. the report's matrix
+    and the corrected one; one below the other as plain text.
+
+    >>> beside(show("a", sp.Integer(1)), show("b", sp.Integer(2)))
+    a = 1
+    b = 2
+    """
+    if not shown:
+        raise ValueError("beside needs at least one display")
+    return Display(r" \qquad ".join(d.tex for d in shown), "\n".join(d.plain for d in shown))
+
+
 class Derivation:
     """A chain of equalities typeset one step a line, each with an optional reason.
 
@@ -173,16 +217,20 @@ class Derivation:
             raise ValueError("a derivation needs at least one step")
         self.lhs, self.steps = _label(lhs), list(steps)
 
-    def _repr_latex_(self) -> str:
+    @property
+    def tex(self) -> str:
+        """The LaTeX of the chain (an aligned block, no math delimiters)."""
         tex = self.lhs[0]
         lines = []
         for k, (expr, why) in enumerate(self.steps):
             body = expr if isinstance(expr, str) else latex(expr)
             note = rf" && \text{{({why})}}" if why else ""
             lines.append(f"{tex if k == 0 else ''} &= {body}{note}")
-        return r"$\displaystyle \begin{aligned} " + r" \\ ".join(lines) + r" \end{aligned}$"
+        return r"\begin{aligned} " + r" \\ ".join(lines) + r" \end{aligned}"
 
-    def __repr__(self) -> str:
+    @property
+    def plain(self) -> str:
+        """The chain as plain text, one step a line."""
         plain = self.lhs[1]
         out = []
         for k, (expr, why) in enumerate(self.steps):
@@ -190,3 +238,29 @@ class Derivation:
             start = f"{plain} = " if k == 0 else " " * len(plain) + " = "
             out.append(start + body + (f"    ({why})" if why else ""))
         return "\n".join(out)
+
+    def _repr_latex_(self) -> str:
+        return rf"$\displaystyle {self.tex}$"
+
+    def __repr__(self) -> str:
+        return self.plain
+
+
+def worked(lhs, expr, values, digits: int = 4) -> Derivation:
+    """``lhs = expr`` worked out with numbers: the expression in the course notation, each of
+    its terms evaluated at ``values`` ({symbol: number}, angles in radians), and their sum.
+
+    >>> t1, d = sp.symbols("theta1 d")
+    >>> worked("x", 8 * sp.cos(t1) - d, {t1: 0.0, d: 0.25})
+    x = 8 c1 - d
+      = 8.0000 - 0.2500
+      = 7.7500
+    """
+    expr = sp.sympify(expr)
+    inverse = {short: call for call, short in _shorthand_symbols(expr).items()}
+    numbers = [float(term.xreplace(inverse).subs(values))
+               for term in shorthand(expr).as_ordered_terms()]
+    numbers = [0.0 if abs(v) < 1e-12 else v for v in numbers]  # float noise: cos(pi/2)
+    line = f"{numbers[0]:.{digits}f}" + "".join(
+        f" {'-' if v < 0 else '+'} {abs(v):.{digits}f}" for v in numbers[1:])
+    return Derivation(lhs, [(expr, ""), (line, ""), (f"{sum(numbers):.{digits}f}", "")])

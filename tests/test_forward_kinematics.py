@@ -116,3 +116,40 @@ def test_smallest_singular_value_by_hand_and_batched():
     assert sigma[3] > 0.1
     with pytest.raises(ValueError, match="task must be one of"):
         rl.smallest_singular_value(arm, Q, task="planer")
+
+
+def test_jacobian_linear_rows_are_the_derivative_of_the_symbolic_fk():
+    """Notebook 02: the geometric Jacobian's v rows are d(X0, Y0, Z0)/dq (a second method: the
+    Jacobian is built from joint axes, not by differentiating), and v_z, w_x, w_y vanish."""
+    L1, L2, L4, L5 = sp.symbols("L1 L2 L4 L5", positive=True)
+    arm = rl.report_arm(L1=L1, L2=L2, L4=L4, L5=L5)
+    J = arm.jacobian_symbolic()
+    derivative = arm.fk_symbolic()[:3, 3].jacobian(arm.variables)
+    assert (derivative - J[:3, :]).applyfunc(sp.simplify).is_zero_matrix
+    assert J[2:5, :].is_zero_matrix
+
+
+def test_planar_minors_vanish_exactly_on_the_singular_set():
+    """Notebook 02: three of the ten 3x3 minors of J's rows (x, y, psi) are L1 L2 s2, L2 s3 and
+    -d4, so sin t2 = sin t3 = d4 = 0 is necessary; there all ten vanish. At q = 0 (the report's
+    start) the v_x row is zero and a tool force along X0 loads no drive (tau = J^T F)."""
+    import itertools
+
+    L1, L2, L4, L5 = sp.symbols("L1 L2 L4 L5", positive=True)
+    arm = rl.report_arm(L1=L1, L2=L2, L4=L4, L5=L5)
+    _, t2, t3, d4, _ = arm.variables
+    planar = arm.jacobian_symbolic()[[0, 1, 5], :]
+
+    def minor(columns):
+        return sp.factor(sp.trigsimp(planar[:, list(columns)].det()))
+
+    assert sp.simplify(minor((0, 1, 2)) - L1 * L2 * sp.sin(t2)) == 0
+    assert sp.simplify(minor((1, 2, 3)) - L2 * sp.sin(t3)) == 0
+    assert sp.simplify(minor((2, 3, 4)) + d4) == 0
+    for columns in itertools.combinations(range(5), 3):
+        at_d4_zero = planar[:, list(columns)].subs(d4, 0)
+        for a2, a3 in itertools.product((0, sp.pi), repeat=2):
+            assert sp.simplify(at_d4_zero.subs({t2: a2, t3: a3}).det()) == 0
+    J0 = rl.report_arm().jacobian(np.zeros(5))
+    np.testing.assert_allclose(J0[0], 0, atol=1e-12)
+    np.testing.assert_allclose(J0.T @ [10, 0, 0, 0, 0, 0], 0, atol=1e-12)

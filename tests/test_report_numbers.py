@@ -19,7 +19,7 @@ REPORT_T21 = np.array([[1, 0, 0, 8], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
 
 
 @pytest.mark.parametrize(("row", "expected"), [
-    ((0, 8, 0, 0), REPORT_T21), ((sp.pi / 2, 0, 0, sp.pi), REPORT_T43),
+    ((0, 0, 0, 0), np.eye(4)), ((0, 8, 0, 0), REPORT_T21), ((sp.pi / 2, 0, 0, sp.pi), REPORT_T43),
     ((sp.pi / 2, 7, 0, 0), REPORT_T54),
 ])
 def test_link_transform_reproduces_printed_matrices(row, expected):

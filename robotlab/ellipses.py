@@ -1,0 +1,166 @@
+"""Manipulability (velocity) and force ellipses of the tool point of an arm moving in the XY
+plane, and the manipulability measure: the velocity/force duality of the Jacobian made visible
+([Yoshikawa]; [Craig, ch. 5]; [Lynch & Park, ch. 5.4]).
+
+With ``J`` the two rows (v_x, v_y) of the Jacobian, ``v = J q'`` and ``tau = J^T F``:
+
+- the joint rates of unit size, ``|q'| <= 1``, move the tool inside the **velocity ellipse**
+  ``v^T (J J^T)^-1 v <= 1``: axes along the left singular vectors u_i of J, semi-axes sigma_i;
+- the tool forces held by joint loads of unit size, ``|J^T F| <= 1``, fill the **force
+  ellipse** ``F^T (J J^T) F <= 1``: the same axes, semi-axes 1 / sigma_i;
+- the **manipulability** ``mu = sqrt(det(J J^T)) = sigma_1 sigma_2`` (Yoshikawa's w) is zero
+  exactly at a singular posture.
+
+Where the tool moves fast it pushes weakly, and the other way round. A 2R arm with unit links
+and its elbow square (J = [[-1, -1], [1, 0]]) has mu = L1 L2 |sin theta2| = 1; its force
+ellipse's major axis is the velocity ellipse's minor one, and the other way round:
+
+>>> J = np.array([[-1.0, -1.0], [1.0, 0.0]])
+>>> float(manipulability(J))
+1.0
+>>> v, f = velocity_ellipse(J), force_ellipse(J)
+>>> (v.lengths * f.lengths[::-1]).round(12).tolist()
+[1.0, 1.0]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from . import plotting
+from .arm import SerialArm
+
+# A posture is singular when sigma_min is below this fraction of sigma_max: its force ellipse
+# has no bound.
+SINGULAR = 1e-10
+
+
+def planar_jacobian(arm: SerialArm, q) -> np.ndarray:
+    """The rows v_x, v_y of the arm's geometric Jacobian at q: shape (2, n), or (N, 2, n) for
+    a batch of postures.
+
+    >>> from robotlab import planar_2r
+    >>> planar_jacobian(planar_2r(1, 1), [0, np.pi / 2]).round(12).tolist()
+    [[-1.0, -1.0], [1.0, 0.0]]
+    """
+    return arm.jacobian(q)[..., :2, :]
+
+
+def _rows(J) -> np.ndarray:  # noqa: N803
+    J = np.asarray(J, dtype=float)  # noqa: N806
+    if J.ndim < 2 or J.shape[-2] != 2:
+        raise ValueError(f"J must have the two rows v_x, v_y (shape (2, n) or (N, 2, n)); got "
+                         f"shape {J.shape}")
+    if not np.all(np.isfinite(J)):
+        raise ValueError("J must be finite")
+    return J
+
+
+def manipulability(J) -> np.ndarray:  # noqa: N803
+    """Yoshikawa's manipulability sqrt(det(J J^T)) of the planar rows J (one per posture of a
+    batch): the area of the velocity ellipse over pi, zero at a singular posture. Computed as
+    sigma_1 sigma_2, which stays accurate near a singularity (the square root of a rounded
+    determinant does not)."""
+    return np.prod(np.linalg.svd(_rows(J), compute_uv=False), axis=-1)
+
+
+@dataclass(frozen=True)
+class Ellipse:
+    """An ellipse in the plane: ``centre``, unit ``axes`` (columns, the major axis first) and
+    the semi-axis ``lengths`` along them."""
+
+    centre: np.ndarray
+    axes: np.ndarray
+    lengths: np.ndarray
+
+    def boundary(self, samples: int = 120) -> np.ndarray:
+        """Points on the ellipse, shape (samples, 2), closed (the last equals the first)."""
+        angle = np.linspace(0.0, 2 * np.pi, samples)
+        circle = np.stack([np.cos(angle), np.sin(angle)])
+        return (self.centre[:, None] + self.axes @ (self.lengths[:, None] * circle)).T
+
+    def scaled(self, factor: float) -> Ellipse:
+        """The same ellipse with its semi-axes ``factor`` times as long (for drawing)."""
+        return Ellipse(self.centre, self.axes, self.lengths * factor)
+
+
+def _singular_values(J) -> tuple[np.ndarray, np.ndarray]:  # noqa: N803
+    J = _rows(J)  # noqa: N806
+    if J.ndim != 2:
+        raise ValueError(f"J must be one posture's rows, shape (2, n); got shape {J.shape}")
+    U, sigma, _ = np.linalg.svd(J)  # noqa: N806
+    return U, sigma
+
+
+def velocity_ellipse(J, centre=(0.0, 0.0)) -> Ellipse:  # noqa: N803
+    """The tool velocities reachable with joint rates |q'| <= 1: semi-axes sigma_i along u_i.
+    At a singular posture the minor semi-axis is 0 (a segment)."""
+    U, sigma = _singular_values(J)  # noqa: N806
+    return Ellipse(np.asarray(centre, dtype=float), U, sigma)
+
+
+def force_ellipse(J, centre=(0.0, 0.0)) -> Ellipse:  # noqa: N803
+    """The tool forces held with joint loads |J^T F| <= 1: the velocity ellipse's axes,
+    semi-axes 1 / sigma_i, the major one first. A singular posture has none: the structure,
+    not the drives, carries a force along u_2 however large (ValueError)."""
+    U, sigma = _singular_values(J)  # noqa: N806
+    if sigma[-1] <= SINGULAR * max(sigma[0], 1.0):
+        raise ValueError(f"J is singular (sigma = {sigma[0]:.3g}, {sigma[-1]:.1e}): the force "
+                         f"ellipse is unbounded along {np.round(U[:, 1], 4).tolist()}")
+    return Ellipse(np.asarray(centre, dtype=float), U[:, ::-1], 1.0 / sigma[::-1])
+
+
+def tool_ellipses(arm: SerialArm, q) -> tuple[Ellipse, Ellipse]:
+    """The velocity and force ellipses of the arm at posture q, centred at the tool point."""
+    tool = arm.fk(q)[:2, 3]
+    J = planar_jacobian(arm, q)  # noqa: N806
+    return velocity_ellipse(J, tool), force_ellipse(J, tool)
+
+
+def plot_ellipses(arm: SerialArm, Q, titles, *, columns: int = 3,  # noqa: N803
+                  velocity_scale: float | None = None, force_scale: float | None = None):
+    """Small multiples along a posture sequence Q: in each panel the arm, its velocity ellipse
+    (filled) and force ellipse (dashed) at the tool, and their shared axes. Each kind is drawn at
+    one scale over all panels (by default its largest semi-axis a third of the reach), so the
+    panels compare; the legend gives the scales. Returns the figure."""
+    Q = np.atleast_2d(np.asarray(Q, dtype=float))  # noqa: N806
+    pairs = [tool_ellipses(arm, q) for q in Q]
+    reach = plotting.reach(arm, Q)
+    if velocity_scale is None:
+        velocity_scale = reach / 3 / max(v.lengths[0] for v, _ in pairs)
+    if force_scale is None:
+        force_scale = reach / 3 / max(f.lengths[0] for _, f in pairs)
+    rows = -(-len(Q) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.6 * rows),
+                             layout="constrained", squeeze=False)
+    drawn = []
+    for ax, q, (velocity, force), title in zip(axes.flat, Q, pairs, titles, strict=False):
+        arm_drawing = plotting.ArmDrawing(arm, q, ax)
+        v, f = velocity.scaled(velocity_scale), force.scaled(force_scale)
+        half = max(v.lengths[0], f.lengths[0])
+        for k in range(2):  # the shared axes, through the tool
+            ends = v.centre + np.outer([-half, half], v.axes[:, k])
+            ax.plot(*ends.T, color="0.55", lw=0.8, zorder=2)
+        ax.fill(*v.boundary().T, color=plotting.PALETTE[0], alpha=0.25, lw=1.5,
+                ec=plotting.PALETTE[0], zorder=4, label="velocity ellipse")
+        ax.plot(*f.boundary().T, color=plotting.PALETTE[1], lw=2, ls="--", zorder=5,
+                label="force ellipse")
+        ax.set_title(title, fontsize=10)
+        drawn += [arm_drawing.points(), v.boundary(), f.boundary()]
+    for k, ax in enumerate(axes.flat):  # one view for all panels, so they compare
+        if k < len(Q):
+            plotting.fit_view(ax, np.vstack(drawn), margin=0.1)
+        else:
+            ax.set_visible(False)
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=2, fontsize=9,
+               title=f"drawn to scale: 1 m/s as {velocity_scale:.2g} m, 1 N as "
+                     f"{force_scale:.2g} m", title_fontsize=9)
+    return fig
+
+
+__all__ = ["Ellipse", "force_ellipse", "manipulability", "planar_jacobian", "plot_ellipses",
+           "tool_ellipses", "velocity_ellipse"]
