@@ -242,6 +242,45 @@ def posture_panels(arm: SerialArm, Q, titles: Sequence[str], path=None, columns:
 # --- paths and point sets in the plane -------------------------------------------------------
 
 
+def plot_chain_vectors(arm: SerialArm, q, labels: Sequence[str], ax=None, *,
+                       title: str | None = None):
+    """The tool position as a sum of vectors: an arrow from each frame origin to the next
+    (coincident origins skipped), labelled with ``labels`` in order, and their sum from the
+    base to the tool, dashed.
+
+    >>> from robotlab import report_arm
+    >>> ax = plot_chain_vectors(report_arm(), [0, 1, 0, 2, 0], ["L1", "L2", "d4", "L4", "L5"])
+    >>> [t.get_text() for t in ax.texts if t.get_text()]
+    ['L1', 'L2', 'd4', 'L4', 'L5', '(X0, Y0)']
+    """
+    origins = arm.frames(q)[:, :2, 3]
+    keep = [0] + [k for k in range(1, len(origins))
+                  if not np.allclose(origins[k], origins[k - 1], atol=1e-9)]
+    points = origins[keep]
+    if len(labels) != len(points) - 1:
+        raise ValueError(f"labels: one per vector, {len(points) - 1} at this posture; got "
+                         f"{len(labels)}")
+    ax = _axes(ax)
+    style_xy(ax, title=title)
+    size = max(float(np.ptp(points, axis=0).max()), 1.0)
+    ends = [*zip(points[:-1], points[1:], labels, PALETTE, strict=False),
+            (points[0], points[-1], "(X0, Y0)", "0.35")]
+    for k, (start, end, label, color) in enumerate(ends):
+        total = k == len(ends) - 1
+        ax.annotate("", end, start, arrowprops=dict(
+            arrowstyle="-|>", color=color, lw=1.5 if total else 2.5, ls="--" if total else "-",
+            shrinkA=0, shrinkB=0, mutation_scale=16))
+        along = (end - start) / max(np.linalg.norm(end - start), 1e-12)
+        normal = (-1 if total else 1) * np.array([-along[1], along[0]])  # the sum's label
+        ha = "left" if normal[0] > 0.3 else "right" if normal[0] < -0.3 else "center"  # right
+        ax.text(*((start + end) / 2 + 0.03 * size * normal), label,
+                color=color, ha=ha, va="center", fontsize=11,
+                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+    ax.plot(*points[0], "o", color="k", ms=5)
+    fit_view(ax, points, margin=0.2)
+    return ax
+
+
 def plot_path(points, ax=None, label: str | None = None, *, xlabel: str | None = None,
               ylabel: str | None = None, title: str | None = None, **line):
     """A path in the XY plane (the report's Figure 3): points of shape (N, >=2); the axes

@@ -169,3 +169,18 @@ def test_dh_link_picture_puts_frame_i_where_the_link_transform_does():
     np.testing.assert_allclose(a_leg, [[0, 0, 0], [a, 0, 0]], atol=1e-12)
     # By hand: Rx(alpha) Tx(a) Rz(theta) Tz(d) puts the origin at (a, -d sin alpha, d cos alpha).
     np.testing.assert_allclose(d_leg[1], [a, -d * np.sin(alpha), d * np.cos(alpha)], atol=1e-12)
+
+
+def test_chain_vectors_run_from_origin_to_origin_and_sum_to_the_tool():
+    arm = rl.report_arm()
+    q = [0.35, 0.87, -0.7, 3.0, 1.05]
+    ax = pl.plot_chain_vectors(arm, q, ["L1", "L2", "d4", "L4", "L5"])
+    arrows = [(np.array(a.xyann), np.array(a.xy)) for a in ax.texts if hasattr(a, "xyann")]
+    origins = arm.frames(q)[1:, :2, 3]  # frames 0 and 1 share the base
+    for (start, end), expected in zip(arrows[:-1], zip(origins[:-1], origins[1:]), strict=True):
+        np.testing.assert_allclose(start, expected[0], atol=1e-12)
+        np.testing.assert_allclose(end, expected[1], atol=1e-12)
+    np.testing.assert_allclose(arrows[-1][0], [0, 0], atol=1e-12)
+    np.testing.assert_allclose(arrows[-1][1], arm.fk(q)[:2, 3], atol=1e-12)
+    with pytest.raises(ValueError, match="one per vector, 5 at this posture; got 2"):
+        pl.plot_chain_vectors(arm, q, ["L1", "L2"])

@@ -44,8 +44,8 @@ QUESTIONS = (
            "θ2 = 90°, θ3 = 0, d4 = 2 m, θ5 = 0. Where is the tool along X0?",
            value=10.0, unit="m", tolerance=0.01, computed=_tool_x,
            why="X0 = L1 c1 + L2 c12 + d4 s123 - L4 c123 - L5 c1235 = 8 + 0 + 2·1 - 0 - 0 = 10: "
-               "links 2, 4 and the tool point along Y0 and add nothing to X0; the slide, "
-               "perpendicular to link 2, adds its 2 m.",
+               "link 2, L4 and the tool link lie along Y0 and add nothing to X0; the slide, at "
+               "a right angle to x3 (here link 2's direction), adds its 2 m.",
            hint="write X0 term by term (one term a link) and evaluate each cosine and sine at "
                 "θ1 = 0, θ12 = 90°, θ123 = 90°, θ1235 = 90°",
            mistakes=((6.0, "the slide moves along z4 = -y3, that is +X0 here (sin s123 = 1): "
