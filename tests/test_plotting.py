@@ -1,5 +1,7 @@
 """Drawings: artists are made once and moved in place, to the right coordinates."""
 
+import itertools
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
@@ -177,9 +179,10 @@ def test_chain_vectors_run_from_origin_to_origin_and_sum_to_the_tool():
     ax = pl.plot_chain_vectors(arm, q, ["L1", "L2", "d4", "L4", "L5"])
     arrows = [(np.array(a.xyann), np.array(a.xy)) for a in ax.texts if hasattr(a, "xyann")]
     origins = arm.frames(q)[1:, :2, 3]  # frames 0 and 1 share the base
-    for (start, end), expected in zip(arrows[:-1], zip(origins[:-1], origins[1:]), strict=True):
-        np.testing.assert_allclose(start, expected[0], atol=1e-12)
-        np.testing.assert_allclose(end, expected[1], atol=1e-12)
+    for (start, end), (first, second) in zip(arrows[:-1], itertools.pairwise(origins),
+                                             strict=True):
+        np.testing.assert_allclose(start, first, atol=1e-12)
+        np.testing.assert_allclose(end, second, atol=1e-12)
     np.testing.assert_allclose(arrows[-1][0], [0, 0], atol=1e-12)
     np.testing.assert_allclose(arrows[-1][1], arm.fk(q)[:2, 3], atol=1e-12)
     with pytest.raises(ValueError, match="one per vector, 5 at this posture; got 2"):

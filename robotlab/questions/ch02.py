@@ -1,5 +1,6 @@
 """Chapter 02 (forward kinematics): the homogeneous coordinate, the tool position at a posture,
-the report's singular starting posture, the velocity/force duality of the Jacobian."""
+the report's singular starting posture, the velocity/force duality of the Jacobian. Vectors are
+written as the report writes them in MATLAB, [4 0 0 1]' (the ' transposes)."""
 
 from __future__ import annotations
 
@@ -22,11 +23,11 @@ def _force_along_x() -> float:
 
 
 QUESTIONS = (
-    Choice("02.1", "The report multiplies P5 = [4 0 0 0]ᵀ by the chain and gets "
-           "P0 = [-4 0 0 0]ᵀ. What does the last coordinate, w = 0, make of the vector?", (
+    Choice("02.1", "The report multiplies P5 = [4 0 0 0]' by the chain and gets "
+           "P0 = [-4 0 0 0]'. What does the last coordinate, w = 0, make of the vector?", (
                Option("A point: the origin of frame 5, moved 4 along x5.",
                       "A point has w = 1, and then the translation column of the chain is "
-                      "added: that is the report's second product, [5 0 0 1]ᵀ."),
+                      "added: that is the report's second product, [5 0 0 1]'."),
                Option("A direction: only the rotation of the chain acts on it, so P0 says "
                       "which way (and how long) the tool link points in the base frame.",
                       "With w = 0 the translation column is multiplied by 0. [-4 0 0] is the "
@@ -37,7 +38,7 @@ QUESTIONS = (
                       "directions and are transformed exactly this way (erratum 2.M5 is 'odd "
                       "but correct')."),
                Option("The tool point, as the controller would report it.",
-                      "The tool point is [5 0 0]ᵀ for the example (w = 1). [-4 0 0]ᵀ is "
+                      "The tool point is [5 0 0]' for the example (w = 1). [-4 0 0]' is "
                       "not where anything is; it is the direction of the last link."),
            )),
     Number("02.2", "The report's arm (L1 = L2 = 8, L4 = 5, L5 = 4) stands at θ1 = 0, "
@@ -76,7 +77,7 @@ QUESTIONS = (
            "ellipse's semi-axis along X0 (in N, for joint loads of unit size)?",
            value=2.0, unit="N", tolerance=0.01, computed=_force_along_x,
            why="the force ellipse has the velocity ellipse's axes and the inverse lengths "
-               "(J Jᵀ and its inverse): 1 / 0.5 = 2 N along X0, and 1/4 along Y0. Where the "
+               "($J J^T$ and its inverse): 1 / 0.5 = 2 N along X0, and 1/4 along Y0. Where the "
                "tool moves slowly, it pushes hard.",
            hint="the two ellipses share their axes; along each axis, multiply the two "
                 "semi-axes",
