@@ -149,7 +149,7 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     """The matrix ``M`` as ``name = [...]``. When a row would be wider than
     :data:`ROW_BUDGET` characters, its long entries are named (``entry`` with the row and
     column, by default the name's first capital in lower case: ``t_{14}``) and written out
-    one a line below the matrix. A numpy array prints through :func:`numeric`.
+    one a line below the matrix. Numbers from numpy: ``matrix(name, numeric(M))``.
 
     >>> t1 = sp.Symbol("theta1")
     >>> matrix("R", sp.Matrix([[sp.cos(t1), -sp.sin(t1)], [sp.sin(t1), sp.cos(t1)]]))
@@ -159,7 +159,7 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     T = [[1, t12]]
       t12 = x^7 + 7 x^6 + 21 x^5 + 35 x^4 + 35 x^3 + 21 x^2 + 7 x + 1
     """
-    M = numeric(M) if isinstance(M, np.ndarray) else sp.Matrix(M)  # noqa: N806
+    M = sp.Matrix(M)  # noqa: N806
     tex, plain = _label(name)
     capitals = re.findall(r"[A-Z]", plain) or re.findall(r"[A-Za-z]", plain) or ["m"]
     letter = entry or capitals[0].lower()
