@@ -203,6 +203,20 @@ def beside(*shown: Display | Derivation) -> Display:
     return Display(r" \qquad ".join(d.tex for d in shown), "\n".join(d.plain for d in shown))
 
 
+def below(*shown: Display | Derivation) -> Display:
+    r"""Several displays one below the other, centred: for what :func:`beside` would make
+    wider than the page.
+
+    >>> print(below(show("a", sp.Integer(1)), show("b", sp.Integer(2))).tex)
+    \begin{gathered} a = 1 \\[1ex] b = 2 \end{gathered}
+    """
+    if not shown:
+        raise ValueError("below needs at least one display")
+    tex = r" \\[1ex] ".join(d.tex for d in shown)
+    return Display(rf"\begin{{gathered}} {tex} \end{{gathered}}",
+                   "\n".join(d.plain for d in shown))
+
+
 class Derivation:
     """A chain of equalities typeset one step a line, each with an optional reason.
 
