@@ -16,7 +16,7 @@ and its elbow square (J = [[-1, -1], [1, 0]]) has mu = L1 L2 |sin theta2| = 1; i
 ellipse's major axis is the velocity ellipse's minor one, and the other way round:
 
 >>> J = np.array([[-1.0, -1.0], [1.0, 0.0]])
->>> float(manipulability(J))
+>>> round(float(manipulability(J)), 12)
 1.0
 >>> v, f = velocity_ellipse(J), force_ellipse(J)
 >>> (v.lengths * f.lengths[::-1]).round(12).tolist()
