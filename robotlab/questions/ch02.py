@@ -79,8 +79,8 @@ QUESTIONS = (
            why="the force ellipse has the velocity ellipse's axes and the inverse lengths "
                "($J J^T$ and its inverse): 1 / 0.5 = 2 N along X0, and 1/4 along Y0. Where the "
                "tool moves slowly, it pushes hard.",
-           hint="the two ellipses share their axes; along each axis, multiply the two "
-                "semi-axes",
+           hint="the two ellipses share their axes, and along each axis their semi-axes are "
+                "σ and 1/σ",
            mistakes=((0.5, "that is the velocity ellipse's semi-axis; the force ellipse's is "
                            "its inverse."),
                      (0.25, "that is the force semi-axis along Y0 (1/4): along X0 it is "
