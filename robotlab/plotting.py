@@ -31,6 +31,9 @@ PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F
 X_AXIS_COLOR, Y_AXIS_COLOR = PALETTE[1], PALETTE[2]
 LINK_COLOR, JOINT_COLOR, SLIDE_COLOR, TOOL_COLOR = "#1f4e79", "white", "#c55a11", "#2e7d32"
 GRID_ALPHA = 0.3
+# a tool path: the whole of it thin grey dashed, the part travelled so far in the tool's colour
+PATH_AHEAD = {"color": "0.6", "lw": 1, "ls": "--"}
+PATH_TRAVELLED = {"color": TOOL_COLOR, "lw": 2, "ls": "-"}
 LINE_STYLES = ("-", "--", ":", "-.")  # one per labelled curve, so curves differ without colour
 FITS = ("workspace", "arm")  # limits: the whole reach around the base, or zoomed to the arm
 
@@ -135,7 +138,8 @@ class ArmDrawing:
 
     def __init__(self, arm: SerialArm, q, ax=None, *, show_frames: bool = False,
                  label_frames: bool = True, color: str = LINK_COLOR, alpha: float = 1.0,
-                 label: str | None = None, frame_scale: float | None = None):
+                 label: str | None = None, frame_scale: float | None = None,
+                 frame_width: float = 1.2):
         self.arm = arm
         self.ax = _axes(ax)
         kinds = arm.dh.kinds
@@ -152,7 +156,8 @@ class ArmDrawing:
         self._frame_scale = frame_scale
         if show_frames:
             for _ in range(arm.n + 2):
-                axes = [self.ax.plot([], [], "-", color=c, lw=1.2, alpha=alpha, zorder=4)[0]
+                axes = [self.ax.plot([], [], "-", color=c, lw=frame_width, alpha=alpha,
+                                     zorder=4)[0]
                         for c in (X_AXIS_COLOR, Y_AXIS_COLOR)]
                 self.frame_axes.append(tuple(axes))
                 if label_frames:
@@ -285,28 +290,51 @@ def path_arrows(ax, points, at, size: float = 14, **style) -> None:
 
 
 def travel_panels(arm: SerialArm, Q, stops: Sequence[int], titles: Sequence[str],  # noqa: N803
-                  columns: int = 3, show_frames: bool = True):
+                  columns: int = 3, show_frames: bool = True, frame_scale: float = 2.0):
     """Small multiples of a trajectory Q (N, n): one panel per sample index of ``stops``, the
-    arm there (with its frames), the tool's path travelled so far solid with an arrow on each
-    stretch between stops, the rest of the path dotted; common limits fitted to the arm."""
+    arm there (its frames' x and y axes ``frame_scale`` long), the tool's whole path dashed
+    grey and the part travelled so far in the tool's colour (as :class:`TrajectoryScene` draws
+    them), with an arrow on each stretch between stops; common limits fitted to the arm and
+    one legend for the symbols under the panels."""
     Q = np.asarray(Q, dtype=float)  # noqa: N806
     tool = arm.fk(Q)[:, :2, 3]
     rows = -(-len(stops) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.6 * rows),
+    fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.6 * rows + 0.6),
                              layout="constrained", squeeze=False, sharex=True, sharey=True)
     for k, (ax, stop, title) in enumerate(zip(axes.flat, stops, titles, strict=False)):
-        ax.plot(*tool.T, ":", color="0.6", lw=1)
-        ax.plot(*tool[: stop + 1].T, "-", color=PALETTE[3], lw=2)
+        ax.plot(*tool.T, **PATH_AHEAD)
+        ax.plot(*tool[: stop + 1].T, **PATH_TRAVELLED)
         middles = [(a + b) // 2 for a, b in pairwise(stops[:k + 1])]
-        path_arrows(ax, tool, middles, color=PALETTE[3])
-        ArmDrawing(arm, Q[stop], ax, show_frames=show_frames, label_frames=False)
+        path_arrows(ax, tool, middles, color=TOOL_COLOR)
+        ArmDrawing(arm, Q[stop], ax, show_frames=show_frames, label_frames=False,
+                   frame_scale=frame_scale, frame_width=2.0)
         ax.set_title(title, fontsize=10)
         fit_view(ax, _origins(arm, Q), margin=0.08)
     for ax in list(axes.flat)[len(stops):]:
         ax.set_visible(False)
     for ax in axes.flat:
         ax.label_outer()
+    fig.legend(handles=arm_legend(show_frames), loc="outside lower center", ncols=4, fontsize=9,
+               frameon=False)
     return fig
+
+
+def arm_legend(frames: bool = True) -> list:
+    """Legend entries for the symbols of :class:`ArmDrawing` and a tool path: links, revolute
+    joint, slide guide, tool, frame axes, the path travelled and still ahead."""
+    from matplotlib.lines import Line2D
+
+    entries = [Line2D([], [], color=LINK_COLOR, lw=3, label="link"),
+               Line2D([], [], ls="", marker="o", ms=8, mfc=JOINT_COLOR, mec=LINK_COLOR, mew=2,
+                      label="revolute joint"),
+               Line2D([], [], ls="", marker="s", ms=9, mfc="none", mec=SLIDE_COLOR, mew=2,
+                      label="slide guide (prismatic)"),
+               Line2D([], [], ls="", marker="^", ms=9, color=TOOL_COLOR, label="tool point")]
+    if frames:
+        entries += [Line2D([], [], color=X_AXIS_COLOR, lw=2, label="frame x axis"),
+                    Line2D([], [], color=Y_AXIS_COLOR, lw=2, label="frame y axis")]
+    return entries + [Line2D([], [], label="tool path travelled", **PATH_TRAVELLED),
+                      Line2D([], [], label="tool path ahead", **PATH_AHEAD)]
 
 
 def label_points(points, labels: Sequence[str], ax, offset=(6, 6), **text) -> None:
@@ -419,24 +447,34 @@ def _stacked(t, curves, labels: Sequence[str], axes=None, **line):
 
 
 def mark_limits(ax, limit: float, label: str) -> None:
-    """Dashed lines at +-``limit`` on a signal's axes (a velocity or acceleration limit)."""
-    for value in (limit, -limit):
-        ax.axhline(value, color="0.35", lw=1, ls=(0, (4, 3)), zorder=1)
-    ax.annotate(label, (1, limit), xycoords=("axes fraction", "data"), xytext=(-4, 3),
-                textcoords="offset points", ha="right", va="bottom", fontsize=8, color="0.35")
-
-
-def mark_impulses(ax, times: Sequence[float], label: str, up: Sequence[bool] = ()) -> None:
-    """Arrows at ``times`` leaving the top (or, where ``up`` is False, the bottom) of a signal's
-    axes: impulses, infinite values (a velocity jump's acceleration)."""
+    """Dashed lines at +-``limit`` on a signal's axes (a velocity or acceleration limit), each
+    labelled beside the axes' right edge, clear of the curves; room kept above the lines."""
     low, high = ax.get_ylim()
+    ax.set_ylim(min(low, -1.2 * limit), max(high, 1.2 * limit))
+    for value, sign in ((limit, ""), (-limit, "−")):
+        ax.axhline(value, color="0.35", lw=1, ls=(0, (4, 3)), zorder=1)
+        ax.annotate(sign + label, (1, value), xycoords=("axes fraction", "data"), xytext=(4, 0),
+                    textcoords="offset points", ha="left", va="center", fontsize=10,
+                    color="0.2")
+
+
+def mark_impulses(ax, times: Sequence[float], label: str, up: Sequence[bool] = (),
+                  headroom: float = 1.6) -> None:
+    """Arrows at ``times`` from 0 to beyond the drawn values (the axes grow by ``headroom``),
+    up or, where ``up`` is False, down, each tip marked "∞": impulses, infinite values (a
+    velocity jump's acceleration), clipped at the edge of the axes so that no finite value
+    drawn there is mistaken for their height."""
+    low, high = (headroom * v for v in ax.get_ylim())
     for k, instant in enumerate(times):
         rising = up[k] if k < len(up) else True
-        start, end = (0.0, high) if rising else (0.0, low)
-        ax.annotate("", xy=(instant, end), xytext=(instant, start),
+        end = high if rising else low
+        ax.annotate("", xy=(instant, end), xytext=(instant, 0.0),
                     arrowprops=dict(arrowstyle="-|>", color=PALETTE[0], lw=1.5))
+        ax.annotate("∞", (instant, end), xytext=(5, -2 if rising else 2),
+                    textcoords="offset points", ha="left", va="top" if rising else "bottom",
+                    fontsize=11, color=PALETTE[0])
     ax.annotate(label, (float(np.mean(times)), high), xytext=(0, -4), textcoords="offset points",
-                ha="center", va="top", fontsize=8, color=PALETTE[0])
+                ha="center", va="top", fontsize=9, color=PALETTE[0])
     ax.set_ylim(low, high)
 
 
@@ -483,13 +521,13 @@ class TrajectoryScene:
         if len(self.t) != len(self.Q):
             raise ValueError(f"t has {len(self.t)} samples but Q has {len(self.Q)}")
         self.tool = arm.fk(self.Q)[:, :2, 3]
-        plot_path(self.tool, ax, color="0.7", lw=1, ls="--")
+        plot_path(self.tool, ax, **PATH_AHEAD)
         self.drawing = ArmDrawing(arm, self.Q[0], ax)
         if check_fit(fit) == "arm":
             fit_view(ax, _origins(arm, self.Q), margin=0.1)
         else:
             set_limits(ax, reach(arm, self.Q))
-        (self.trace,) = ax.plot([], [], "-", color=TOOL_COLOR, lw=2)
+        (self.trace,) = ax.plot([], [], **PATH_TRAVELLED)
         self.title = ax.set_title("")
 
     def show(self, i: int) -> list:

@@ -126,7 +126,13 @@ def polyval(coefficients: np.ndarray, t, derivative: int = 0) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Segment:
-    """``duration`` seconds in which the joints named in ``moves`` go to the given values."""
+    """``duration`` seconds in which the joints named in ``moves`` go to the given values.
+
+    The values are in the units of the program's joints: :func:`report_program` and the arms
+    of robotlab use radians for angles and the report's length unit for d4, so
+    ``Segment(5, {"theta2": np.pi / 2})`` turns theta2 by 90 degrees; a program written in
+    degrees (a one-joint example) gives its velocities in deg/s and accelerations in deg/s².
+    """
 
     duration: float
     moves: Mapping[str, float]

@@ -1,6 +1,6 @@
-"""Chapter 03's check-yourself questions: the report's Figure 2, the fastest trapezoid move, a
-cubic's peak speed, and which profile keeps the jerk finite. Plain text, no $-math: the book
-shows a question's Markdown output without typesetting it.
+"""Chapter 03's check-yourself questions, in reading order, each asked before the text gives its
+answer: the acceleration at a corner of the report's program, a cubic's peak speed, a
+trapezoid's cruise speed, and which limit sets the fastest cubic move. Plain text, no $-math.
 
 >>> [q.id for q in QUESTIONS]
 ['03.1', '03.2', '03.3', '03.4']
@@ -11,63 +11,38 @@ from __future__ import annotations
 from robotlab import trajectory as tr
 from robotlab.quiz import Choice, Number, Option
 
+SEGMENT_2 = tr.JointProgram([0.0], [tr.Segment(5, {"theta2": 90})], ["theta2"])  # in degrees
+
 QUESTIONS = (
     Choice(
         "03.1",
-        "The report's text under Figure 2 says the axes of its five panels are labelled with "
-        "other symbols, q1(t) … q5(t). What labels does the listing that draws Figure 2 "
-        "put on the axes?",
+        "In the report's program θ2 stands still until t = 5 s, then turns at a constant "
+        "18 deg/s (90° in 5 s). What acceleration does that ask of θ2's drive at t = 5 s?",
         (
-            Option("q1(t), q2(t), q3(t), d4(t), q5(t) on the vertical axes",
-                   "Those are the names the text mentions (2.T1), but the listing has no "
-                   "ylabel call at all: the q-labels were added to the figure outside the code "
-                   "(2.G2)"),
-            Option("θ1 … θ5 and d4 with their units, deg and m",
-                   "That is how this chapter labels its Figure 2; the report's listing sets no "
-                   "labels and no units"),
-            Option("none: five unlabelled panels, angles in degrees, d4 in metres",
-                   "The listing is five subplot(5,1,k),plot(...) calls and nothing else; the "
-                   "replay of the code (robotlab.report_figures) draws exactly that (2.G2, odd "
-                   "but correct)", right=True),
-            Option("only t[s] under each panel",
-                   "The xlabel('t[s]') calls are in the chapter 3 listing (Figure 6), not in "
-                   "the joint program of section 2.3"),
+            Option("0: the velocity is constant, so nothing accelerates",
+                   "Constant on each side, but not the same constant: 0 deg/s before t = 5 s, "
+                   "18 deg/s after. Acceleration measures that change."),
+            Option("3.6 deg/s², the 18 deg/s gained over the 5 s of the segment",
+                   "That would be a steady ramp-up lasting the whole segment; here the full "
+                   "18 deg/s is there from the first instant, so the change takes no time."),
+            Option("18 deg/s², the speed gained in one second",
+                   "The 18 deg/s is gained in no time at all, not in one second: the shorter "
+                   "the time, the larger the rate."),
+            Option("unbounded: the velocity jumps from 0 to 18 deg/s in no time",
+                   "The change of velocity divided by an interval that shrinks to 0 grows "
+                   "without bound: an infinitely tall, infinitely short acceleration spike "
+                   "whose area is the 18 deg/s step. No drive can deliver it.", right=True),
         ),
     ),
     Number(
         "03.2",
-        "A joint must turn 90° from rest to rest. Its drive allows at most 30 deg/s and "
-        "60 deg/s². How long does the fastest trapezoidal move take?",
-        3.5,
-        "Accelerating to 30 deg/s at 60 deg/s² takes 0.5 s and covers 7.5°; braking the "
-        "same. The 75° left are cruised at 30 deg/s in 2.5 s: 0.5 + 2.5 + 0.5 = 3.5 s, "
-        "i.e. T = D/v_max + v_max/a_max. Both limits are reached.",
-        "Check first whether 30 deg/s is reached at all (is 90° more than "
-        "v_max²/a_max?), then add the ramp, cruise and brake times.",
-        tolerance=0.01,
-        unit="s",
-        mistakes=(
-            (3.0, "90/30 = 3 s would be cruising at full speed from the first instant: the "
-                  "ramps cost v_max/a_max = 0.5 s extra in all (each ramp covers only half "
-                  "the distance it would at full speed)."),
-            (4.0, "The two ramps take 0.5 s each, but they are not added to the full 3 s of "
-                  "cruising: they cover 15° of the 90° themselves, so the cruise is only "
-                  "75°, 2.5 s."),
-            (2.449, "2·√(D/a_max) is the triangle (no cruise), the answer only when the "
-                    "move is too short to reach v_max; here it would peak at about 73 deg/s."),
-        ),
-        computed=lambda: tr.fastest(90, 30, 60).duration,
-    ),
-    Number(
-        "03.3",
         "Segment 2 of the report's program turns θ2 by 90° in 5 s. If it were moved with the "
         "cubic q = q0 + Δq·(3s² − 2s³), s = t/T, instead of the report's straight line, what "
         "would its peak speed be?",
         27.0,
         "The velocity (Δq/T)·(6s − 6s²) peaks at s = 1/2 with 1.5·Δq/T = 1.5 · 90/5 = "
-        "27 deg/s: "
-        "50% more than the report's constant 18 deg/s, the price of starting and stopping "
-        "at rest.",
+        "27 deg/s: 50% more than the report's constant 18 deg/s, the price of starting and "
+        "stopping at rest.",
         "Differentiate the cubic, find where its velocity is largest (by symmetry), and "
         "remember the chain rule: ds/dt = 1/T.",
         tolerance=0.05,
@@ -75,31 +50,56 @@ QUESTIONS = (
         mistakes=(
             (18.0, "18 deg/s = 90/5 is the report's linear segment, or the cubic's average "
                    "speed; the cubic starts at 0, so somewhere it must go faster."),
-            (33.75, "33.75 = 1.875 · 18 is the quintic's peak, 30/16 of the average; the "
+            (33.75, "33.75 = 1.875 · 18 is the quintic's peak, 15/8 of the average; the "
                     "cubic's is 6/4 = 1.5 of it."),
             (1.5, "1.5 is the peak of the normalized shape (per unit distance and time); "
                   "multiply by Δq/T = 18 deg/s."),
+            (135.0, "135 = 1.5 · 90 forgets the chain rule: d/dt = (1/T)·d/ds, so divide by "
+                    "T = 5 s."),
         ),
         computed=lambda: tr.CUBIC.peaks[0] * 90 / 5,
     ),
+    Number(
+        "03.3",
+        "A trapezoid moves segment 2 (θ2 by 90° in 5 s) and spends a quarter of the time, "
+        "1.25 s, on each ramp: it accelerates steadily from rest to its cruise speed, cruises, "
+        "and brakes the same way. What is its cruise speed?",
+        24.0,
+        "On each ramp the speed averages half the cruise speed v, so the two ramps cover "
+        "v·1.25 together, as much as cruising for 1.25 s. The distance is v·(5 − 1.25) = 90°, "
+        "so v = 90/3.75 = 24 deg/s: 1/(1 − 0.25) = 4/3 times the average 18 deg/s.",
+        "The distance is the area under the velocity: a rectangle (the cruise) and two "
+        "triangles (the ramps). Write it with the unknown cruise speed and solve.",
+        tolerance=0.05,
+        unit="deg/s",
+        mistakes=(
+            (18.0, "18 deg/s is the average speed; the ramps start and end below it, so the "
+                   "cruise must be faster."),
+            (36.0, "90/2.5 = 36 deg/s counts only the 2.5 s of cruise and forgets that the "
+                   "ramps cover distance too (half of what a full-speed second would)."),
+            (27.0, "27 deg/s is the cubic's peak speed (1.5 times the average); this "
+                   "trapezoid needs only 4/3 of it."),
+        ),
+        computed=lambda: SEGMENT_2.with_profile(tr.trapezoid(0.25)).velocities([2.5])[0, 0],
+    ),
     Choice(
         "03.4",
-        "Each profile moves a joint from rest to rest. Which one has a finite jerk (the rate "
-        "of change of acceleration) at every instant, the start and the end included?",
+        "A cubic moves a joint 30° from rest to rest; the drive allows at most 60 deg/s and "
+        "60 deg/s². Which limit sets the duration of the fastest such move?",
         (
-            Option("the report's linear ramp",
-                   "Its velocity jumps at the corners, so its acceleration is infinite there "
-                   "(an impulse), and the jerk worse still"),
-            Option("the cubic 3s² − 2s³",
-                   "Its velocity is continuous, but its acceleration is 6Δq/T² at the "
-                   "start, jumping from 0 the instant before: an infinite jerk at both ends"),
-            Option("the trapezoid",
-                   "Its acceleration switches between +a_max, 0 and −a_max in steps: four "
-                   "infinite jerks per move"),
-            Option("the quintic 10s³ − 15s⁴ + 6s⁵",
-                   "It matches position, velocity and acceleration (zero) at both ends, so "
-                   "the acceleration is continuous everywhere and the jerk only steps, to a "
-                   "finite 60Δq/T³", right=True),
+            Option("the velocity limit: T = 1.5 · 30/60 = 0.75 s",
+                   "0.75 s keeps the speed at 60 deg/s, but the acceleration would then be "
+                   "6 · 30/0.75² = 320 deg/s², far above 60: the move must be slower."),
+            Option("the acceleration limit: T = √(6 · 30/60) ≈ 1.73 s",
+                   "The acceleration bound is the longer of the two times, so it is the one "
+                   "the move touches; at 1.73 s the peak speed is only 1.5 · 30/1.73 ≈ 26 "
+                   "deg/s, well inside 60. Short moves are acceleration-limited.", right=True),
+            Option("both at once, as the cubic always meets both limits",
+                   "The two bounds are equal only for one distance (here D = 2.67 v_max²/a_max "
+                   "= 160°); for 30° they are 0.75 s and 1.73 s."),
+            Option("neither: a cubic cannot stay within 60 deg/s² for so short a move",
+                   "Any acceleration limit can be met by moving more slowly: the peak "
+                   "acceleration 6·D/T² falls as T grows."),
         ),
     ),
 )
