@@ -333,8 +333,8 @@ def arm_legend(frames: bool = True) -> list:
     if frames:
         entries += [Line2D([], [], color=X_AXIS_COLOR, lw=2, label="frame x axis"),
                     Line2D([], [], color=Y_AXIS_COLOR, lw=2, label="frame y axis")]
-    return entries + [Line2D([], [], label="tool path travelled", **PATH_TRAVELLED),
-                      Line2D([], [], label="tool path ahead", **PATH_AHEAD)]
+    return [*entries, Line2D([], [], label="tool path travelled", **PATH_TRAVELLED),
+            Line2D([], [], label="tool path ahead", **PATH_AHEAD)]
 
 
 def label_points(points, labels: Sequence[str], ax, offset=(6, 6), **text) -> None:

@@ -204,12 +204,30 @@ def test_travel_panels_show_each_stop_with_the_path_so_far():
         assert len(_arrows(ax)) == k  # one arrow on each segment travelled
         low, high = np.array([ax.get_xlim(), ax.get_ylim()]).T
         assert np.all(tool >= low) and np.all(tool <= high)  # common limits hold the path
+    # the path in the player's and the animation's colours, and one legend for the symbols
+    scene = pl.TrajectoryScene(arm, t, Q, plt.figure().add_subplot())
+    assert panels[0].lines[1].get_color() == scene.trace.get_color()
+    assert panels[0].lines[0].get_linestyle() == "--"
+    (legend,) = fig.legends
+    names = [text.get_text() for text in legend.get_texts()]
+    assert {"revolute joint", "tool point", "frame x axis", "tool path travelled"} <= set(names)
 
 
 def test_limits_and_impulses_are_marked():
     ax = pl.plot_time(np.linspace(0, 1, 5), np.zeros(5), "v [deg/s]")
     pl.mark_limits(ax, 2.0, "v_max")
     assert sorted(line.get_ydata()[0] for line in ax.lines[1:]) == [-2.0, 2.0]
+    labels = [text.get_text() for text in ax.texts]
+    assert labels == ["v_max", "−v_max"] and ax.get_ylim()[1] > 2.0  # room above the limit
     pl.mark_impulses(ax, [0.0, 1.0], "infinite", up=[True, False])
     heads = [head for _, head in _arrows(ax)]
     assert [h[0] for h in heads] == [0.0, 1.0] and heads[0][1] > 0 > heads[1][1]
+
+
+def test_impulses_reach_past_every_finite_value_drawn_and_say_infinite():
+    t = np.linspace(0, 1, 11)
+    ax = pl.plot_time(t, 21.6 * (1 - 2 * t), "a [deg/s²]")  # a cubic's finite jumps at the ends
+    pl.mark_impulses(ax, [0.0, 1.0], "infinite", up=[True, False])
+    (_, top), (_, bottom) = (head for _, head in _arrows(ax))
+    assert top > 1.4 * 21.6 and bottom < -1.4 * 21.6  # not read as "about 21"
+    assert [text.get_text() for text in ax.texts].count("∞") == 2
