@@ -47,12 +47,12 @@ QUESTIONS = (
            why="X0 = L1 c1 + L2 c12 + d4 s123 - L4 c123 - L5 c1235 = 8 + 0 + 2·1 - 0 - 0 = 10: "
                "link 2, L4 and the tool link lie along Y0 and add nothing to X0; the slide, at "
                "a right angle to x3 (here link 2's direction), adds its 2 m.",
-           hint="write X0 term by term (one term a link) and evaluate each cosine and sine at "
+           hint="Write X0 term by term (one term a link) and evaluate each cosine and sine at "
                 "θ1 = 0, θ12 = 90°, θ123 = 90°, θ1235 = 90°",
-           mistakes=((6.0, "the slide moves along z4 = -y3, that is +X0 here (sin s123 = 1): "
+           mistakes=((6.0, "The slide moves along z4 = -y3, that is +X0 here (sin s123 = 1): "
                            "its term is +d4 s123, not -d4."),
-                     (8.0, "that is link 1 alone: the slide's d4 s123 = 2 is missing."),
-                     (7.0, "that is the tool in the zero posture; here θ2 = 90° turns links 2, "
+                     (8.0, "That is link 1 alone: the slide's d4 s123 = 2 is missing."),
+                     (7.0, "That is the tool in the zero posture; here θ2 = 90° turns links 2, "
                            "4 and the tool onto Y0, and the slide adds 2."))),
     Choice("02.3", "The report's arm starts its program at q = 0, a singular configuration. "
            "Why is it singular?", (
@@ -76,14 +76,14 @@ QUESTIONS = (
            "Y0 and 0.5 m/s along X0 (for joint rates of unit size). How long is the force "
            "ellipse's semi-axis along X0 (in N, for joint loads of unit size)?",
            value=2.0, unit="N", tolerance=0.01, computed=_force_along_x,
-           why="the force ellipse has the velocity ellipse's axes and the inverse lengths "
+           why="The force ellipse has the velocity ellipse's axes and the inverse lengths "
                "($J J^T$ and its inverse): 1 / 0.5 = 2 N along X0, and 1/4 along Y0. Where the "
                "tool moves slowly, it pushes hard.",
-           hint="the two ellipses share their axes, and along each axis their semi-axes are "
+           hint="The two ellipses share their axes, and along each axis their semi-axes are "
                 "σ and 1/σ",
-           mistakes=((0.5, "that is the velocity ellipse's semi-axis; the force ellipse's is "
+           mistakes=((0.5, "That is the velocity ellipse's semi-axis; the force ellipse's is "
                            "its inverse."),
-                     (0.25, "that is the force semi-axis along Y0 (1/4): along X0 it is "
+                     (0.25, "That is the force semi-axis along Y0 (1/4): along X0 it is "
                             "1 / 0.5."),
-                     (4.0, "that is the velocity ellipse's major semi-axis, along Y0."))),
+                     (4.0, "That is the velocity ellipse's major semi-axis, along Y0."))),
 )
