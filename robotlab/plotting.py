@@ -436,14 +436,15 @@ def animate(arm: SerialArm, t, Q, frames: int = 50, interval: int = 100,  # noqa
 
 
 def plot_frames_3d(transforms, labels: Sequence[str], ax=None, scale: float = 1.0):
-    """Coordinate frames in 3D: x red, y green, z blue, each labelled at its origin."""
+    """Coordinate frames in 3D: x vermillion, y bluish green, z blue (Okabe-Ito), each labelled
+    at its origin."""
     if ax is None:
         ax = plt.figure(figsize=(6, 6), layout="constrained").add_subplot(projection="3d")
     for transform, label in zip(transforms, labels, strict=True):
         transform = np.asarray(transform, dtype=float)
         origin = transform[:3, 3]
-        for axis, color, name in zip(transform[:3, :3].T, ("#d62728", "#2ca02c", "#1f77b4"), "xyz",
-                                     strict=True):
+        for axis, color, name in zip(transform[:3, :3].T, (X_AXIS_COLOR, Y_AXIS_COLOR, PALETTE[0]),
+                                     "xyz", strict=True):
             tip = origin + scale * axis
             ax.plot(*np.c_[origin, tip], color=color, lw=2)
             ax.text(*(origin + 1.12 * scale * axis), f"{name}{label}", color=color, fontsize=9)
