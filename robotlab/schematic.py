@@ -105,7 +105,7 @@ class AngleArc:
     @property
     def label_point(self) -> np.ndarray:
         middle = self.start + self.sweep / 2
-        return self.centre + 1.45 * self.radius * np.array([np.cos(middle), np.sin(middle)])
+        return self.centre + 1.6 * self.radius * np.array([np.cos(middle), np.sin(middle)])
 
 
 @dataclass(frozen=True)
