@@ -146,9 +146,10 @@ def test_slides_render_and_advance(watched, slides_dir, chapter):
         page.keyboard.press("ArrowDown" if shown[1].kind == "subslide" else "ArrowRight")
         assert page.evaluate(where) != before
     first = next((i for i, s in enumerate(shown) if s.fragments), None)
-    if first is not None:  # go to the first slide with fragments and step through one
+    if first is not None:  # go to the first slide with fragments, all hidden (coming back to
+        # a slide shows its fragments), and step through one
         page.evaluate(f"() => {{ const i = Reveal.getIndices(Reveal.getSlides()[{first}]);"
-                      " Reveal.slide(i.h, i.v); }")
+                      " Reveal.slide(i.h, i.v); Reveal.navigateFragment(-1); }")
         visible = "() => Reveal.getCurrentSlide().querySelectorAll('.fragment.visible').length"
         assert page.evaluate(visible) == 0
         page.keyboard.press("Space")
