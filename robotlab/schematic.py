@@ -327,25 +327,32 @@ def _draw_triads(ax, found: list[Triad], length: float, occupied: list) -> list:
     return taken
 
 
-def legend_handles() -> list:
-    """The schematic's legend: what the marks and colours mean."""
+def legend_handles(*, prismatic: bool = True, into_page: bool = True) -> list:
+    """The schematic's legend: what the marks and colours mean (without the prismatic joint's
+    guide or the into-the-page mark where an arm has none).
+
+    >>> len(legend_handles()) - len(legend_handles(prismatic=False, into_page=False))
+    2
+    """
     def mark(**style):
         return Line2D([], [], ls="", **style)
-    return [
+    handles = [
         Line2D([], [], color=LINK_COLOR, lw=3, label="link"),
         mark(marker="o", ms=9, mfc=JOINT_COLOR, mec=LINK_COLOR, mew=2, label="revolute joint"),
         mark(marker="s", ms=11, mfc="none", mec=SLIDE_COLOR, mew=2.5,
-             label="prismatic joint (guide)"),
+             label="prismatic joint (guide)") if prismatic else None,
         mark(marker="^", ms=10, color=TOOL_COLOR, label="tool point"),
         Line2D([], [], color=X_AXIS_COLOR, lw=1.6, label="x axis"),
         Line2D([], [], color=Y_AXIS_COLOR, lw=1.6, label="y axis"),
         Line2D([], [], color=Z_AXIS_COLOR, lw=1.6, label="z axis (in the page)"),
         mark(marker="$\\odot$", ms=12, color="0.2", label="axis out of the page"),
-        mark(marker="$\\otimes$", ms=12, color="0.2", label="axis into the page"),
+        mark(marker="$\\otimes$", ms=12, color="0.2", label="axis into the page")
+        if into_page else None,
         Line2D([], [], color=ANGLE_COLOR, lw=1.6,
                label=r"joint angle $\theta_i$ (from $x_{i-1}$ to $x_i$)"),
         Line2D([], [], color=DIMENSION_COLOR, lw=1, label="dimension (length)"),
     ]
+    return [h for h in handles if h is not None]
 
 
 def draw_schematic(arm: SerialArm, q, ax=None, *, dh_names: bool = False,
@@ -373,7 +380,8 @@ def draw_schematic(arm: SerialArm, q, ax=None, *, dh_names: bool = False,
     occupied = [*_sample(drawing.points()), *(d.label_point for d in found_dims),
                 *(a.label_point for a in found_arcs),
                 *(p for a in found_arcs for p in _arc_points(a))]
-    taken = _draw_triads(ax, triads(arm, q), TRIAD * size, occupied)
+    found_triads = triads(arm, q)
+    taken = _draw_triads(ax, found_triads, TRIAD * size, occupied)
     fixed = fixed_parameters(arm) if dh_names else []
     if fixed:  # beside the legend: these turn frames about axes in the page, not drawable here
         lines = [f"row {i}: {label}" for label, i in fixed]
@@ -381,7 +389,9 @@ def draw_schematic(arm: SerialArm, q, ax=None, *, dh_names: bool = False,
                 transform=ax.transAxes, va="top", fontsize=9, color="0.1")
     fit_view(ax, np.array(occupied + taken), margin=0.08)
     if legend:
-        ax.legend(handles=legend_handles(), loc="upper left", bbox_to_anchor=(1.02, 1.0),
+        into_page = any(t.across[1] < 0 for t in found_triads)
+        handles = legend_handles(prismatic="P" in arm.dh.kinds, into_page=into_page)
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0),
                   fontsize=9, frameon=False)
     if title is not None:
         ax.set_title(title)
