@@ -14,8 +14,7 @@ QUESTIONS = (
                    "spray nozzle is, in the base frame. Which problem does it solve?", (
         Option("forward kinematics (proste zadanie kinematyki)",
                "the joint values are given and the tool position is wanted: that is forward "
-               r"kinematics, report section 1.1 (Dane: $\theta_i$, $d_i$; "
-               "Szukane: $X_0, Y_0, Z_0$)",
+               "kinematics, report section 1.1 (Dane: θ_i, d_i; Szukane: X0, Y0, Z0)",
                right=True),
         Option("inverse kinematics (odwrotne zadanie kinematyki)",
                "inverse kinematics goes the other way: a desired tool position is given and "
