@@ -16,16 +16,22 @@ x = 8 c1 + 8 c12
 
 from __future__ import annotations
 
+import html
 import re
 from collections.abc import Iterable, Sequence
 
+import numpy as np
 import sympy as sp
 
 # A matrix is printed as one bmatrix when its widest row, counted in plain-text characters of
 # the shorthand, fits this budget; otherwise entry by entry.
 ROW_BUDGET = 60
+# A sum longer than this (plain-text characters) is broken over several lines.
+LINE_BUDGET = 64
 
 _INDEX = re.compile(r"^([A-Za-z]+)_?\{?(\d+)\}?$")
+# Force and moment components named like f6x, n4y: typeset f_{6x}, n_{4y}.
+_COMPONENT = re.compile(r"^([fn])(\d)([xyz])$")
 
 
 def _index(symbol: sp.Symbol) -> str | None:
@@ -72,7 +78,44 @@ def latex(expr) -> str:
     short = shorthand(expr)
     names = {s: _short_latex(s.name) for s in short.free_symbols
              if re.fullmatch(r"[cs]\d+", s.name)}
+    names.update({s: _COMPONENT.sub(r"\1_{\2\3}", s.name) for s in short.free_symbols
+                  if _COMPONENT.match(s.name)})
     return sp.latex(short, symbol_names=names)
+
+
+def latex_lines(expr, budget: int = LINE_BUDGET) -> list[str]:
+    """The LaTeX of ``expr`` in pieces of at most about ``budget`` plain-text characters, cut
+    between the terms of a sum (each piece after the first starts with its + or -).
+
+    >>> x, y = sp.symbols("x y")
+    >>> latex_lines(x + y, budget=3)
+    ['x', '+ y']
+    """
+    short = shorthand(expr)
+    if len(text(short)) <= budget or not isinstance(short, sp.Add):
+        return [latex(short)]
+    pieces, width = [], budget + 1
+    for k, term in enumerate(short.as_ordered_terms()):
+        tex = latex(term)
+        signed = tex if k == 0 else (f"- {tex[1:].lstrip()}" if tex.startswith("-")
+                                     else f"+ {tex}")
+        size = len(text(term)) + 3
+        if pieces and width + size <= budget:
+            pieces[-1] += " " + signed
+            width += size
+        else:
+            pieces.append(signed)
+            width = size
+    return pieces
+
+
+def _aligned(lhs_tex: str, expr) -> str:
+    """``lhs = expr`` as aligned lines when ``expr`` is too long for one."""
+    lines = latex_lines(expr)
+    if len(lines) == 1:
+        return f"{lhs_tex} = {lines[0]}"
+    body = r" \\ &\quad ".join(lines)
+    return rf"\begin{{aligned}} {lhs_tex} &= {body} \end{{aligned}}"
 
 
 def text(expr) -> str:
@@ -81,9 +124,10 @@ def text(expr) -> str:
 
 
 def _label(name) -> tuple[str, str]:
-    """(LaTeX, text) of a left-hand side given as a string of LaTeX or a sympy expression."""
+    """(LaTeX, text) of a side given as a string of LaTeX or a sympy expression (or number)."""
     if isinstance(name, str):
-        return name, re.sub(r"[\\{}]", "", name)
+        plain = re.sub(r"\\text\{([^}]*)\}", r"\1", name)
+        return name, re.sub(r"[\\{}]", "", plain)
     return latex(name), text(name)
 
 
@@ -107,7 +151,7 @@ def show(lhs, rhs=None) -> Display:
     if rhs is None:
         return Display(latex(lhs), text(lhs))
     tex, plain = _label(lhs)
-    return Display(f"{tex} = {latex(rhs)}", f"{plain} = {text(rhs)}")
+    return Display(_aligned(tex, rhs), f"{plain} = {text(rhs)}")
 
 
 def _width(entries: Iterable) -> int:
@@ -117,8 +161,9 @@ def _width(entries: Iterable) -> int:
 def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     """The matrix ``M`` as ``name = [...]``. When a row would be wider than
     :data:`ROW_BUDGET` characters, its long entries are named (``entry`` with the row and
-    column, by default the name's first capital in lower case: ``t_{14}``) and written out
-    one a line below the matrix.
+    column, by default the name's first capital in lower case: ``t_{14}``; for a 3-vector
+    ``entry`` with x, y or z: ``entry="n3"`` names ``n_{3z}``) and written out one a line
+    below the matrix.
 
     >>> t1 = sp.Symbol("theta1")
     >>> matrix("R", sp.Matrix([[sp.cos(t1), -sp.sin(t1)], [sp.sin(t1), sp.cos(t1)]]))
@@ -133,15 +178,17 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     capitals = re.findall(r"[A-Z]", plain) or re.findall(r"[A-Za-z]", plain) or ["m"]
     letter = entry or capitals[0].lower()
     shown, named = sp.Matrix(M), []
+    vector = M.shape == (3, 1)  # a force or moment: entries named x, y, z (n1x, n1y, ...)
     if max(_width(M.row(i)) for i in range(M.rows)) > ROW_BUDGET:
         longest = ROW_BUDGET // M.cols
         for i in range(M.rows):
             for j in range(M.cols):
                 if len(text(M[i, j])) > longest:
-                    symbol = sp.Symbol(f"{letter}{i + 1}{j + 1}")
+                    symbol = sp.Symbol(f"{letter}{'xyz'[i] if vector else f'{i + 1}{j + 1}'}")
                     shown[i, j] = symbol
                     named.append((symbol, M[i, j]))
-    names = {s: f"{letter}_{{{s.name[len(letter):]}}}" for s, _ in named}
+    names = {s: _COMPONENT.sub(r"\1_{\2\3}", s.name) if _COMPONENT.match(s.name)
+             else f"{letter}_{{{s.name[len(letter):]}}}" for s, _ in named}
 
     def tex_of(e):
         return names[e] if e in names else latex(e)
@@ -152,11 +199,38 @@ def matrix(name, M, entry: str | None = None) -> Display:  # noqa: N803
     tex_out = rf"{tex} = \begin{{bmatrix}} {body} \end{{bmatrix}}"
     plain_out = [f"{plain} = [{rows}]"]
     if named:
-        lines = r" \\ ".join(f"{names[s]} &= {latex(e)}" for s, e in named)
+        lines = r" \\ ".join(_aligned(names[s], e).removeprefix(r"\begin{aligned} ")
+                              .removesuffix(r" \end{aligned}") if len(latex_lines(e)) > 1
+                              else f"{names[s]} &= {latex(e)}" for s, e in named)
         tex_out = (rf"\begin{{gathered}} {tex_out} \\ \text{{where}} \\ "
                    rf"\begin{{aligned}} {lines} \end{{aligned}} \end{{gathered}}")
         plain_out += [f"  {s.name} = {text(e)}" for s, e in named]
     return Display(tex_out, "\n".join(plain_out))
+
+
+def system(equations: Sequence[Sequence[object]]) -> Display:
+    """Several equations aligned at their first equals sign, one a line (a set of conditions,
+    or what solving them gives). Each equation is a sequence of sides, ``(lhs, rhs)`` or a
+    chain ``(lhs, middle, rhs)``; a side is LaTeX (a string), sympy or a number. A long last
+    side is broken over several lines.
+
+    >>> a0, a1, T = sp.symbols("a_0 a_1 T")
+    >>> system([("q(0)", a0, 1), ("q(T)", a0 + a1 * T, 2)])
+    q(0) = a_0 = 1
+    q(T) = T a_1 + a_0 = 2
+    """
+    if not equations or any(len(sides) < 2 for sides in equations):
+        raise ValueError("a system needs at least one equation, each of two or more sides")
+    rows, plain = [], []
+    for sides in equations:
+        labels = [_label(side) for side in sides]
+        last = sides[-1]
+        pieces = [labels[-1][0]] if isinstance(last, str) else latex_lines(last)
+        head = f"{labels[0][0]} &= " + "".join(f"{tex} = " for tex, _ in labels[1:-1])
+        rows.append(r" \\ &\quad ".join([head + pieces[0], *pieces[1:]]))
+        plain.append(" = ".join(label for _, label in labels))
+    return Display(r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}",
+                   "\n".join(plain))
 
 
 class Derivation:
@@ -190,3 +264,47 @@ class Derivation:
             start = f"{plain} = " if k == 0 else " " * len(plain) + " = "
             out.append(start + body + (f"    ({why})" if why else ""))
         return "\n".join(out)
+
+
+def beside(*shown: Display) -> Display:
+    """Displays side by side (e.g. the report's formula and the correct one).
+
+    >>> beside(show("a", 1), show("b", 2))
+    a = 1    |    b = 2
+    """
+    return Display(r" \qquad ".join(d.tex for d in shown),
+                   "    |    ".join(d.plain for d in shown))
+
+
+class Table:
+    """A small table of numbers or text: HTML in a notebook, aligned columns as text.
+
+    >>> Table(["joint", "load [N·m]"], [[1, -7.0], [2, 1.0]])
+    joint  load [N·m]
+        1     -7.0000
+        2      1.0000
+    """
+
+    def __init__(self, header: Sequence[str], rows: Sequence[Sequence], digits: int = 4):
+        self.header = [str(h) for h in header]
+        self.rows = [[self._cell(v, digits) for v in row] for row in rows]
+        if any(len(row) != len(self.header) for row in self.rows):
+            raise ValueError(f"every row needs {len(self.header)} entries, one per column")
+
+    @staticmethod
+    def _cell(value, digits: int) -> str:
+        if isinstance(value, float | np.floating):
+            return f"{float(value) + 0.0:.{digits}f}"
+        return str(value)
+
+    def _repr_html_(self) -> str:
+        head = "".join(f"<th>{html.escape(h)}</th>" for h in self.header)
+        body = "".join("<tr>" + "".join(f"<td>{html.escape(v)}</td>" for v in row) + "</tr>"
+                       for row in self.rows)
+        return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+    def __repr__(self) -> str:
+        widths = [max(len(r[k]) for r in [self.header, *self.rows])
+                  for k in range(len(self.header))]
+        return "\n".join("  ".join(v.rjust(w) for v, w in zip(r, widths, strict=True))
+                         for r in [self.header, *self.rows])
