@@ -20,6 +20,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Sequence
+from functools import reduce
 
 import numpy as np
 import sympy as sp
@@ -60,9 +61,14 @@ class Kernel:
         program += shared
         self._single = _compile(_single_source(inputs, program, reduced, PythonCodePrinter()),
                                 {"math": math})
-        self._batch = _compile(_batch_source(inputs, program, reduced, self.shape,
-                                             NumPyPrinter()),
-                               {"numpy": np, "functools": functools})
+        self._program = inputs, program, reduced
+
+    @functools.cached_property
+    def _batch(self):
+        """The numpy evaluator, compiled on the first batch (many kernels only see one input)."""
+        inputs, program, reduced = self._program
+        return _compile(_batch_source(inputs, program, reduced, self.shape, NumPyPrinter()),
+                        {"numpy": np, "functools": functools})
 
     def single(self, *q: float) -> list[float]:
         """The entries for one input, row by row, as a list (the fastest call)."""
@@ -75,6 +81,124 @@ class Kernel:
         out = np.empty(q.shape[:-1] + self.shape)
         self._batch(q, out)
         return out
+
+
+class Wrap(sp.Function):
+    """An angle wrapped to (-pi, pi], as pi - ((pi - a) mod 2 pi): no branch, so one formula
+    serves one target and a batch. Printed for Python's ``math`` and for numpy."""
+
+    @classmethod
+    def eval(cls, angle):
+        if angle.is_number:
+            return sp.pi - sp.Mod(sp.pi - angle, 2 * sp.pi)
+        return None
+
+    def _pythoncode(self, printer) -> str:
+        return f"(math.pi - (math.pi - ({printer._print(self.args[0])})) % (2 * math.pi))"
+
+    def _numpycode(self, printer) -> str:
+        return (f"(numpy.pi - numpy.mod(numpy.pi - ({printer._print(self.args[0])}), "
+                "2 * numpy.pi))")
+
+
+class Where(sp.Function):
+    """``a`` where ``condition`` holds, else ``b``; left unevaluated (sympy's Piecewise
+    simplifies its conditions at every rebuild). Python's conditional expression for one
+    target, ``numpy.where`` for a batch."""
+
+    @classmethod
+    def eval(cls, condition, a, b):
+        return a if condition is sp.true else b if condition is sp.false else None
+
+    def _pythoncode(self, printer) -> str:
+        condition, a, b = (printer._print(v) for v in self.args)
+        return f"(({a}) if ({condition}) else ({b}))"
+
+    def _numpycode(self, printer) -> str:
+        condition, a, b = (printer._print(v) for v in self.args)
+        return f"numpy.where({condition}, {a}, {b})"
+
+
+class _Extreme(sp.Function):
+    """The largest or smallest argument, unevaluated (sympy's Max and Min search for zeros at
+    every rebuild): Python's max/min, numpy's maximum/minimum."""
+
+    evaluated, python, numpy = sp.Max, "max", "numpy.maximum"
+
+    @classmethod
+    def eval(cls, *args):
+        return cls.evaluated(*args) if all(a.is_number for a in args) else None
+
+    def _pythoncode(self, printer) -> str:
+        return f"{self.python}({', '.join(printer._print(v) for v in self.args)})"
+
+    def _numpycode(self, printer) -> str:
+        return reduce(lambda a, b: f"{self.numpy}({a}, {b})", map(printer._print, self.args))
+
+
+class Largest(_Extreme):
+    """The largest argument."""
+
+
+class Smallest(_Extreme):
+    """The smallest argument."""
+
+    evaluated, python, numpy = sp.Min, "min", "numpy.minimum"
+
+
+class Hypot(sp.Function):
+    """sqrt(x^2 + y^2) without overflow or lost digits: ``math.hypot`` / ``numpy.hypot``."""
+
+    @classmethod
+    def eval(cls, x, y):
+        return sp.sqrt(x**2 + y**2) if x.is_number and y.is_number else None
+
+    def _pythoncode(self, printer) -> str:
+        return f"math.hypot({', '.join(map(printer._print, self.args))})"
+
+    def _numpycode(self, printer) -> str:
+        return f"numpy.hypot({', '.join(map(printer._print, self.args))})"
+
+
+def clip(value, low, high):
+    """value limited to [low, high], unevaluated."""
+    return Smallest(Largest(value, low), high)
+
+
+def cholesky_solve(A: sp.Matrix, b: Sequence[sp.Expr]) -> tuple[list, list[sp.Symbol]]:  # noqa: N803
+    """Steps (symbol = expression) solving A x = b for a symmetric positive definite m x m
+    ``A`` by Cholesky, A = L L^T, unrolled (no loop, no array at run time); and the symbols
+    of x. For one input a matrix that is not positive definite stops the kernel with
+    ValueError (square root of a negative number) or ZeroDivisionError (a zero pivot).
+
+    >>> a, b = sp.symbols("a b")
+    >>> steps, x = cholesky_solve(sp.Matrix([[4, 2], [2, 5]]), [a, b])
+    >>> Kernel([sp.Matrix([x])], [a, b], steps).single(6.0, 7.0)
+    [1.0, 1.0]
+    """
+    m = A.shape[0]
+    steps: list[tuple[sp.Symbol, sp.Expr]] = []
+    L: dict[tuple[int, int], sp.Symbol] = {}  # noqa: N806
+    inverse = []
+    for j in range(m):
+        pivot = sp.Dummy(f"L{j}{j}")
+        steps.append((pivot, sp.sqrt(A[j, j] - sum(L[j, k]**2 for k in range(j)))))
+        inverse.append(sp.Dummy(f"inv{j}"))
+        steps.append((inverse[j], 1 / pivot))
+        for i in range(j + 1, m):
+            L[i, j] = sp.Dummy(f"L{i}{j}")
+            steps.append((L[i, j], (A[i, j] - sum(L[i, k] * L[j, k] for k in range(j)))
+                          * inverse[j]))
+    y = []
+    for i in range(m):  # L y = b
+        y.append(sp.Dummy(f"y{i}"))
+        steps.append((y[i], (b[i] - sum(L[i, k] * y[k] for k in range(i))) * inverse[i]))
+    x: list[sp.Symbol] = [None] * m
+    for i in reversed(range(m)):  # L^T x = y
+        x[i] = sp.Dummy(f"x{i}")
+        steps.append((x[i], (y[i] - sum(L[k, i] * x[k] for k in range(i + 1, m)))
+                      * inverse[i]))
+    return steps, x
 
 
 def _check_known(symbols, known) -> None:

@@ -13,12 +13,16 @@ True
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
+import sympy as sp
 
+from .codegen import Kernel, Where, cholesky_solve, clip
 from .errors import UnreachableError
-from .poses import planar_error, planar_target, pose_error, require_rigid, wrap
+from .poses import planar_target, pose_error, require_rigid
 from .validation import broadcast_numbers
 
 NULL_SPACE_UNTIL = 1e-6
@@ -68,53 +72,19 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
             raise ValueError(f"{name} must be a finite number >= 0; got {value!r}")
     if not isinstance(max_iter, int) or max_iter < 0:
         raise ValueError(f"max_iter must be a whole number >= 0; got {max_iter!r}")
-    rows = TASK_ROWS[task]
-    if task == "planar":
-        def task_error(q):
-            return planar_error(arm.fk(q), target)
-    else:
-        def task_error(q):
-            return pose_error(arm.fk(q), target)[rows]
-    identity_task = np.eye(len(rows))
-    low, high, limited, revolute = _limits(arm)
-    finite_low, finite_high = np.where(limited, low, 0.0), np.where(limited, high, 1.0)
-    mid, span = (finite_low + finite_high) / 2, finite_high - finite_low
     (q,) = broadcast_numbers(q0=np.zeros(arm.n) if q0 is None else q0)
     if q.shape != (arm.n,):
         names = ", ".join(map(str, arm.variables))
         raise ValueError(f"q0 must be one start posture, {arm.n} joints ({names}); got shape "
                          f"{q.shape}")
-    q = _project(q, low, high, limited, revolute)
-    e = task_error(q)
-    error, lam = float(np.linalg.norm(e)), damping
-    for iteration in range(max_iter):
-        if error < tol:
-            return IKResult(q, True, iteration, error,
-                            f"converged in {iteration} iterations (error {error:.1e})")
-        J = arm.jacobian(q)[rows]  # noqa: N806
-        free = np.ones(arm.n)
-        for _ in range(arm.n):  # joints at a limit that the step would push further: frozen
-            Jf = J * free  # noqa: N806
-            step = Jf.T @ np.linalg.solve(Jf @ Jf.T + lam**2 * identity_task, e)
-            blocked = limited & (free > 0) & (((q >= high - 1e-12) & (step > 0))
-                                              | ((q <= low + 1e-12) & (step < 0)))
-            if not blocked.any():
-                break
-            free[blocked] = 0.0
-        candidates = [step]
-        if error > NULL_SPACE_UNTIL:
-            grad_h = np.where(limited, -(q - mid) / span, 0.0) * free
-            null = _null_space_part(Jf, grad_h)
-            candidates.insert(0, step + null_gain * null)
-        for candidate in candidates:
-            trial = _project(q + candidate, low, high, limited, revolute)
-            e_trial = task_error(trial)
-            error_trial = float(np.linalg.norm(e_trial))
-            if error_trial < error:
-                q, e, error, lam = trial, e_trial, error_trial, max(lam / 3, 1e-6)
-                break
-        else:
-            lam = min(lam * 3, 1e3)
+    step = _compiled(arm, task)
+    q, iterations, error, converged = step.iterate(target, q.tolist(), damping, null_gain, tol,
+                                                   max_iter)
+    q = np.array(q)
+    if converged:
+        return IKResult(q, True, iterations, error,
+                        f"converged in {iterations} iterations (error {error:.1e})")
+    low, high, limited = step.low, step.high, step.limited
     at_limit = [str(v) for v, value, lo, hi, lim in zip(arm.variables, q, low, high, limited,
                                                          strict=True)
                 if lim and (np.isclose(value, lo) or np.isclose(value, hi))]
@@ -122,6 +92,174 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
     return IKResult(q, False, max_iter, error,
                     f"did not converge: error {error:.2e} after {max_iter} iterations "
                     f"(target out of reach, or blocked by joint limits{why})")
+
+
+class _Step:
+    """solve_ik's iteration for one arm and task, compiled from the arm's symbolic chain.
+
+    ``evaluate(*q, *target)`` is one generated function giving the task error and the
+    Jacobian's task rows together (common subexpressions shared); ``damped`` and ``null`` are
+    the damped least-squares step and the null-space projection, unrolled Cholesky solves of
+    the m x m system (m task rows). The loop runs on Python floats: no array per iteration.
+    """
+
+    def __init__(self, arm, task: str):
+        rows = TASK_ROWS[task]
+        self.task, self.m, self.n = task, len(rows), arm.n
+        current, target = arm.fk_symbolic(), sp.Matrix(4, 4, sp.symbols("T0:16"))
+        if task == "planar":
+            errors, flags = _planar_error(current, target), []
+        else:
+            errors, flags = _pose_error(current, target, rotation=task == "pose")
+        used = set().union(*(e.free_symbols for e in errors))
+        self.target_entries = [(i, j) for i in range(3) for j in range(4) if target[i, j] in used]
+        jacobian = arm._jacobian_of(arm._chain)[rows, :]
+        self.evaluate = arm._kernel([sp.Matrix([[*errors, *jacobian, *flags]])],
+                                    [target[i, j] for i, j in self.target_entries]).single
+        self.damped = _damped_kernel(self.m, self.n).single
+        self.null = _null_kernel(self.m, self.n).single
+        self.arm, self.rows, self.near_pi = arm, rows, bool(flags)
+        self.low, self.high, self.limited, revolute = _limits(arm)
+        self.wraps = [bool(r and not lim) for r, lim in zip(revolute, self.limited, strict=True)]
+        self.bounds = [(float(lo), float(hi)) for lo, hi in zip(self.low, self.high, strict=True)]
+        self.limited_joints = [j for j in range(arm.n) if self.limited[j]]
+        self.middle = {j: (float(self.low[j]) + float(self.high[j])) / 2
+                       for j in self.limited_joints}
+        self.span = {j: float(self.high[j]) - float(self.low[j]) for j in self.limited_joints}
+
+    def error_and_jacobian(self, q: list[float], target_values: list[float],
+                           target: np.ndarray) -> tuple[list[float], float, list[float]]:
+        """The task error e, its norm and the Jacobian's task rows (row by row) at q."""
+        m = self.m
+        values = self.evaluate(*q, *target_values)
+        e = values[:m]
+        if self.near_pi and values[-1]:  # the rotation is near a half turn: the eigenvector
+            e = pose_error(self.arm.fk(np.array(q)), target)[self.rows].tolist()
+        return e, math.sqrt(sum(v * v for v in e)), values[m:m + m * self.n]
+
+    def project(self, q: list[float]) -> list[float]:
+        """Unlimited revolute joints wrapped to (-pi, pi], every joint clipped to its limits."""
+        out = []
+        for value, wraps, (low, high) in zip(q, self.wraps, self.bounds, strict=True):
+            if wraps:
+                value = (value + math.pi) % TAU - math.pi
+                if value == -math.pi:
+                    value = math.pi
+            out.append(low if value < low else high if value > high else value)
+        return out
+
+    def least_squares(self, J: list[float], free: list[float], e: list[float],  # noqa: N803
+                      lam2: float) -> tuple[list[float], list[float]]:
+        """The damped step Jf^T (Jf Jf^T + lam2 I)^-1 e, Jf = J with frozen columns zeroed;
+        and Jf."""
+        if 0.0 in free:
+            n = self.n
+            J = [v * free[k % n] for k, v in enumerate(J)]  # noqa: N806
+        try:
+            return self.damped(*J, *e, lam2), J
+        except (ValueError, ZeroDivisionError):  # not positive definite in floating point
+            Jf = np.array(J).reshape(self.m, self.n)  # noqa: N806
+            return (Jf.T @ np.linalg.solve(Jf @ Jf.T + lam2 * np.eye(self.m), e)).tolist(), J
+
+    def null_space_part(self, Jf: list[float], v: list[float]) -> list[float]:  # noqa: N803
+        """(I - Jf^+ Jf) v."""
+        try:
+            return self.null(*Jf, *v)
+        except (ValueError, ZeroDivisionError):  # singular: LU, else least squares
+            return _null_space_part(np.array(Jf).reshape(self.m, self.n), np.array(v)).tolist()
+
+    def iterate(self, target: np.ndarray, q: list[float], damping: float, null_gain: float,
+                tol: float, max_iter: int) -> tuple[list[float], int, float, bool]:
+        """Damped least squares from q: the joints, the iterations taken, the final error and
+        whether it fell below ``tol``."""
+        target_values = [float(target[i, j]) for i, j in self.target_entries]
+        n, limited_joints, middle, span = self.n, self.limited_joints, self.middle, self.span
+        bounds = self.bounds
+        q = self.project(q)
+        e, error, J = self.error_and_jacobian(q, target_values, target)  # noqa: N806
+        lam = damping
+        for iteration in range(max_iter):
+            if error < tol:
+                return q, iteration, error, True
+            free = [1.0] * n
+            for _ in range(n):  # joints at a limit that the step would push further: frozen
+                step, Jf = self.least_squares(J, free, e, lam * lam)  # noqa: N806
+                blocked = [j for j in limited_joints if free[j] > 0 and (
+                    (q[j] >= bounds[j][1] - 1e-12 and step[j] > 0)
+                    or (q[j] <= bounds[j][0] + 1e-12 and step[j] < 0))]
+                if not blocked:
+                    break
+                for j in blocked:
+                    free[j] = 0.0
+            candidates = [step]
+            if error > NULL_SPACE_UNTIL:
+                grad_h = [0.0] * n
+                for j in limited_joints:
+                    grad_h[j] = -(q[j] - middle[j]) / span[j] * free[j]
+                if any(grad_h):  # (a zero gradient adds nothing: the same step twice)
+                    null = self.null_space_part(Jf, grad_h)
+                    candidates.insert(0, [s + null_gain * v for s, v in zip(step, null,
+                                                                             strict=True)])
+            for candidate in candidates:
+                trial = self.project([a + b for a, b in zip(q, candidate, strict=True)])
+                e_trial, error_trial, J_trial = self.error_and_jacobian(  # noqa: N806
+                    trial, target_values, target)
+                if error_trial < error:
+                    q, e, error, J, lam = trial, e_trial, error_trial, J_trial, max(lam / 3, 1e-6)  # noqa: N806
+                    break
+            else:
+                lam = min(lam * 3, 1e3)
+        return q, max_iter, error, False
+
+
+TAU = 2 * math.pi
+
+
+def _planar_error(current: sp.Matrix, target: sp.Matrix) -> list[sp.Expr]:
+    """[dx, dy, dpsi] of :func:`robotlab.poses.planar_error`, in sympy."""
+    dpsi = sp.atan2(target[1, 0] * current[0, 0] - target[0, 0] * current[1, 0],
+                    target[0, 0] * current[0, 0] + target[1, 0] * current[1, 0])
+    return [target[0, 3] - current[0, 3], target[1, 3] - current[1, 3], dpsi]
+
+
+def _pose_error(current: sp.Matrix, target: sp.Matrix,
+                rotation: bool) -> tuple[list[sp.Expr], list[sp.Expr]]:
+    """[dp; dtheta] of :func:`robotlab.poses.pose_error` in sympy (only dp unless
+    ``rotation``), and a flag that is 1 within 1e-6 of a half turn, where dtheta needs the
+    eigenvector of the numeric function."""
+    dp = [target[i, 3] - current[i, 3] for i in range(3)]
+    if not rotation:
+        return dp, []
+    R = target[:3, :3] * current[:3, :3].T  # noqa: N806
+    angle = sp.acos(clip((R.trace() - 1) / 2, -1, 1))
+    axis = [R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]
+    near_pi = sp.pi - angle < 1e-6
+    factor = Where(angle < 1e-9, sp.Rational(1, 2), Where(near_pi, 0, angle / (2 * sp.sin(angle))))
+    return [*dp, *(a * factor for a in axis)], [Where(near_pi, 1, 0)]
+
+
+def _least_squares_system(m: int, n: int):
+    """Symbols of J (m x n, row by row) and the m x m matrix J J^T."""
+    J = sp.Matrix(m, n, sp.symbols(f"J0:{m * n}"))  # noqa: N806
+    return J, J * J.T
+
+
+@cache
+def _damped_kernel(m: int, n: int) -> Kernel:
+    """(J row by row, e, lambda^2) -> J^T (J J^T + lambda^2 I)^-1 e."""
+    J, gram = _least_squares_system(m, n)  # noqa: N806
+    e, lam2 = sp.symbols(f"e0:{m}"), sp.Symbol("lam2")
+    steps, x = cholesky_solve(gram + lam2 * sp.eye(m), e)
+    return Kernel([(J.T * sp.Matrix(x)).T], [*J, *e, lam2], steps)
+
+
+@cache
+def _null_kernel(m: int, n: int) -> Kernel:
+    """(J row by row, v) -> (I - J^+ J) v = v - J^T (J J^T)^-1 J v."""
+    J, gram = _least_squares_system(m, n)  # noqa: N806
+    v = sp.Matrix(sp.symbols(f"v0:{n}"))
+    steps, x = cholesky_solve(gram, J * v)
+    return Kernel([(v - J.T * sp.Matrix(x)).T], [*J, *v], steps)
 
 
 def _null_space_part(J: np.ndarray, v: np.ndarray) -> np.ndarray:  # noqa: N803
@@ -143,9 +281,14 @@ def _limits(arm):
     return np.array(low), np.array(high), np.array(limited), revolute
 
 
-def _project(q, low, high, limited, revolute):
-    q = np.where(revolute & ~limited, wrap(q), q)
-    return np.clip(q, low, high)
+_COMPILED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _compiled(arm, task: str) -> _Step:
+    steps = _COMPILED.setdefault(arm, {})
+    if task not in steps:
+        steps[task] = _Step(arm, task)
+    return steps[task]
 
 
 @dataclass(frozen=True)

@@ -29,7 +29,7 @@ from functools import cache, cached_property, reduce
 import numpy as np
 import sympy as sp
 
-from .codegen import Kernel
+from .codegen import Hypot, Kernel, Largest, Smallest, Where, Wrap, clip
 from .dls import IKResult, TrackedPath, solve_ik, track_path
 from .errors import UnreachableError
 from .exact import simplify_kinematic
@@ -95,88 +95,6 @@ def planar_links(arm) -> tuple[float, float]:
 
 
 # --- the closed forms, in sympy ---------------------------------------------------------------
-
-
-class Wrap(sp.Function):
-    """An angle wrapped to (-pi, pi], as pi - ((pi - a) mod 2 pi): no branch, so one formula
-    serves one target and a batch. Printed for Python's ``math`` and for numpy."""
-
-    @classmethod
-    def eval(cls, angle):
-        if angle.is_number:
-            return sp.pi - sp.Mod(sp.pi - angle, 2 * sp.pi)
-        return None
-
-    def _pythoncode(self, printer) -> str:
-        return f"(math.pi - (math.pi - ({printer._print(self.args[0])})) % (2 * math.pi))"
-
-    def _numpycode(self, printer) -> str:
-        return (f"(numpy.pi - numpy.mod(numpy.pi - ({printer._print(self.args[0])}), "
-                "2 * numpy.pi))")
-
-
-class Where(sp.Function):
-    """``a`` where ``condition`` holds, else ``b``; left unevaluated (sympy's Piecewise
-    simplifies its conditions at every rebuild). Python's conditional expression for one
-    target, ``numpy.where`` for a batch."""
-
-    @classmethod
-    def eval(cls, condition, a, b):
-        return a if condition is sp.true else b if condition is sp.false else None
-
-    def _pythoncode(self, printer) -> str:
-        condition, a, b = (printer._print(v) for v in self.args)
-        return f"(({a}) if ({condition}) else ({b}))"
-
-    def _numpycode(self, printer) -> str:
-        condition, a, b = (printer._print(v) for v in self.args)
-        return f"numpy.where({condition}, {a}, {b})"
-
-
-class _Extreme(sp.Function):
-    """The largest or smallest argument, unevaluated (sympy's Max and Min search for zeros at
-    every rebuild): Python's max/min, numpy's maximum/minimum."""
-
-    evaluated, python, numpy = sp.Max, "max", "numpy.maximum"
-
-    @classmethod
-    def eval(cls, *args):
-        return cls.evaluated(*args) if all(a.is_number for a in args) else None
-
-    def _pythoncode(self, printer) -> str:
-        return f"{self.python}({', '.join(printer._print(v) for v in self.args)})"
-
-    def _numpycode(self, printer) -> str:
-        return reduce(lambda a, b: f"{self.numpy}({a}, {b})", map(printer._print, self.args))
-
-
-class Largest(_Extreme):
-    """The largest argument."""
-
-
-class Smallest(_Extreme):
-    """The smallest argument."""
-
-    evaluated, python, numpy = sp.Min, "min", "numpy.minimum"
-
-
-class Hypot(sp.Function):
-    """sqrt(x^2 + y^2) without overflow or lost digits: ``math.hypot`` / ``numpy.hypot``."""
-
-    @classmethod
-    def eval(cls, x, y):
-        return sp.sqrt(x**2 + y**2) if x.is_number and y.is_number else None
-
-    def _pythoncode(self, printer) -> str:
-        return f"math.hypot({', '.join(map(printer._print, self.args))})"
-
-    def _numpycode(self, printer) -> str:
-        return f"numpy.hypot({', '.join(map(printer._print, self.args))})"
-
-
-def clip(value, low, high):
-    """value limited to [low, high], unevaluated."""
-    return Smallest(Largest(value, low), high)
 
 
 def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
