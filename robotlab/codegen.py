@@ -25,7 +25,18 @@ from functools import reduce
 import numpy as np
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pycode import PythonCodePrinter
+
+
+class MathPrinter(PythonCodePrinter):
+    """Python's ``math`` code, squares as products (x*x costs a third of x**2 in CPython)."""
+
+    def _print_Pow(self, expr, rational=False):  # noqa: N802 - sympy's printer protocol
+        if expr.exp == 2:
+            base = self.parenthesize(expr.base, PRECEDENCE["Pow"], strict=False)
+            return f"{base}*{base}"
+        return super()._print_Pow(expr, rational=rational)
 
 
 class Kernel:
@@ -35,7 +46,7 @@ class Kernel:
     """
 
     def __init__(self, matrices: Sequence[sp.Matrix], variables: Sequence[sp.Symbol],
-                 steps: Sequence[tuple[sp.Symbol, sp.Expr]] = ()):
+                 steps: Sequence[tuple] = ()):
         shapes = {m.shape for m in matrices}
         if len(shapes) != 1:
             raise ValueError(f"a kernel's matrices must share one shape, got {sorted(shapes)}")
@@ -48,18 +59,22 @@ class Kernel:
         # stages compiles without sympy ever building (or simplifying) the whole tree.
         names = sp.numbered_symbols("_t")
         known, program = set(inputs), []
-        for k, (symbol, expression) in enumerate(steps):
-            expression = expression.xreplace(rename)
-            _check_known(expression.free_symbols, known)
-            rename[symbol] = sp.Symbol(f"_s{k}")
-            shared, (reduced,) = sp.cse([expression], symbols=names)
-            program += [*shared, (rename[symbol], reduced)]
-            known |= {rename[symbol]}
+        for symbol, expression in steps:
+            # A step defines one symbol, or several at once (a tuple) sharing subexpressions.
+            group = isinstance(symbol, tuple)
+            symbols, expressions = (symbol, expression) if group else ((symbol,), (expression,))
+            expressions = [sp.sympify(e).xreplace(rename) for e in expressions]
+            _check_known(set().union(*(e.free_symbols for e in expressions)), known)
+            for s in symbols:
+                rename[s] = sp.Symbol(f"_s{len(known) - len(inputs)}")
+                known |= {rename[s]}
+            shared, reduced = sp.cse(expressions, symbols=names)
+            program += [*shared, *((rename[s], e) for s, e in zip(symbols, reduced, strict=True))]
         entries = [e.xreplace(rename) for m in matrices for e in m]
         _check_known(set().union(*(e.free_symbols for e in entries)), known)
         shared, reduced = sp.cse(entries, symbols=names)
         program += shared
-        self._single = _compile(_single_source(inputs, program, reduced, PythonCodePrinter()),
+        self._single = _compile(_single_source(inputs, program, reduced, MathPrinter()),
                                 {"math": math})
         self._program = inputs, program, reduced
 

@@ -15,15 +15,15 @@ from __future__ import annotations
 import math
 import weakref
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, cached_property
 
 import numpy as np
 import sympy as sp
 
-from .codegen import Kernel, Where, cholesky_solve, clip
+from .codegen import Kernel, Where, Wrap, cholesky_solve, clip
 from .errors import UnreachableError
 from .poses import planar_target, pose_error, require_rigid
-from .validation import broadcast_numbers
+from .validation import broadcast_numbers, plain_row
 
 NULL_SPACE_UNTIL = 1e-6
 TASK_ROWS = {"planar": [0, 1, 5], "position": [0, 1, 2], "pose": [0, 1, 2, 3, 4, 5]}
@@ -48,8 +48,8 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
     """Damped least squares: dq = J^T (J J^T + lambda^2 I)^-1 e + (I - J^+ J) k grad h.
 
     ``target`` is a 4x4 pose (or (x, y, psi) with ``task="planar"``). The damping lambda
-    adapts (Levenberg-Marquardt): halved after a step that lowers the error, quadrupled and
-    the step retried otherwise. Joint limits of the DH table are enforced by projection;
+    adapts (Levenberg-Marquardt): divided by 3 after a step that lowers the error, multiplied
+    by 3 and the step retried otherwise. Joint limits of the DH table are enforced by projection;
     unlimited revolute joints wrap. The null-space objective h pulls limited joints towards
     the middle of their range while the error is above 1e-6; the last steps are pure DLS.
 
@@ -60,26 +60,37 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
     """
     if task not in TASK_ROWS:
         raise ValueError(f"task must be one of {sorted(TASK_ROWS)}, got {task!r}")
-    (target,) = broadcast_numbers(target=target)
-    if target.shape == (3,) and task == "planar":
-        target = planar_target(*target)
-    if target.shape != (4, 4):
-        raise ValueError(f"target must be a 4x4 pose (or (x, y, psi) for task='planar'); "
-                         f"got shape {target.shape}")
-    require_rigid(target, "target")
+    planar = plain_row(target, 3) if task == "planar" else None
+    if planar is not None:  # one (x, y, psi) of plain numbers: no array
+        x, y, psi = planar
+        c, s = math.cos(psi), math.sin(psi)
+        entries, target = {(0, 0): c, (0, 1): -s, (1, 0): s, (1, 1): c, (0, 3): x, (1, 3): y}, None
+    else:
+        (target,) = broadcast_numbers(target=target)
+        if target.shape == (3,) and task == "planar":
+            target = planar_target(*target)
+        if target.shape != (4, 4):
+            raise ValueError(f"target must be a 4x4 pose (or (x, y, psi) for task='planar'); "
+                             f"got shape {target.shape}")
+        require_rigid(target, "target")
+        entries = target
     for name, value in (("damping", damping), ("null_gain", null_gain), ("tol", tol)):
         if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
             raise ValueError(f"{name} must be a finite number >= 0; got {value!r}")
     if not isinstance(max_iter, int) or max_iter < 0:
         raise ValueError(f"max_iter must be a whole number >= 0; got {max_iter!r}")
-    (q,) = broadcast_numbers(q0=np.zeros(arm.n) if q0 is None else q0)
-    if q.shape != (arm.n,):
-        names = ", ".join(map(str, arm.variables))
-        raise ValueError(f"q0 must be one start posture, {arm.n} joints ({names}); got shape "
-                         f"{q.shape}")
+    q = [0.0] * arm.n if q0 is None else plain_row(q0, arm.n)
+    if q is None:
+        (q,) = broadcast_numbers(q0=q0)
+        if q.shape != (arm.n,):
+            names = ", ".join(map(str, arm.variables))
+            raise ValueError(f"q0 must be one start posture, {arm.n} joints ({names}); got "
+                             f"shape {q.shape}")
+        q = q.tolist()
     step = _compiled(arm, task)
-    q, iterations, error, converged = step.iterate(target, q.tolist(), damping, null_gain, tol,
-                                                   max_iter)
+    target_values = [float(entries[i, j]) for i, j in step.target_entries]
+    q, iterations, error, converged = step.iterate(target_values, target, q, damping, null_gain,
+                                                   tol, max_iter)
     q = np.array(q)
     if converged:
         return IKResult(q, True, iterations, error,
@@ -97,15 +108,20 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
 class _Step:
     """solve_ik's iteration for one arm and task, compiled from the arm's symbolic chain.
 
-    ``evaluate(*q, *target)`` is one generated function giving the task error and the
-    Jacobian's task rows together (common subexpressions shared); ``damped`` and ``null`` are
-    the damped least-squares step and the null-space projection, unrolled Cholesky solves of
-    the m x m system (m task rows). The loop runs on Python floats: no array per iteration.
+    The common iteration is one generated function, :attr:`fused`: from joint values it gives
+    the projected joints q (limits, wrapping), the task error e and its norm, the Jacobian's
+    task rows, the damped step at q and the null-space part of the limits' gradient, with
+    common subexpressions shared and the m x m solves as unrolled Cholesky factorizations
+    (m task rows). The loop runs on Python floats: no array per iteration. Where that step
+    does not apply (a joint at a limit that the step pushes further, a solve that is not
+    positive definite in floating point, a rotation error near a half turn), the general step
+    takes over: :attr:`evaluate` (e and J), :attr:`damped` and :attr:`null` (the solves for any
+    J), numpy as the last resort.
     """
 
     def __init__(self, arm, task: str):
         rows = TASK_ROWS[task]
-        self.task, self.m, self.n = task, len(rows), arm.n
+        self.arm, self.rows, self.m, self.n = arm, rows, len(rows), arm.n
         current, target = arm.fk_symbolic(), sp.Matrix(4, 4, sp.symbols("T0:16"))
         if task == "planar":
             errors, flags = _planar_error(current, target), []
@@ -113,12 +129,13 @@ class _Step:
             errors, flags = _pose_error(current, target, rotation=task == "pose")
         used = set().union(*(e.free_symbols for e in errors))
         self.target_entries = [(i, j) for i in range(3) for j in range(4) if target[i, j] in used]
-        jacobian = arm._jacobian_of(arm._chain)[rows, :]
-        self.evaluate = arm._kernel([sp.Matrix([[*errors, *jacobian, *flags]])],
-                                    [target[i, j] for i, j in self.target_entries]).single
+        self.target_symbols = [target[i, j] for i, j in self.target_entries]
+        self.errors, self.flags = errors, flags
+        self.jacobian = arm._jacobian_of(arm._chain)[rows, :]
+        self.evaluate = arm._kernel([sp.Matrix([[*errors, *self.jacobian, *flags]])],
+                                    self.target_symbols).single
         self.damped = _damped_kernel(self.m, self.n).single
         self.null = _null_kernel(self.m, self.n).single
-        self.arm, self.rows, self.near_pi = arm, rows, bool(flags)
         self.low, self.high, self.limited, revolute = _limits(arm)
         self.wraps = [bool(r and not lim) for r, lim in zip(revolute, self.limited, strict=True)]
         self.bounds = [(float(lo), float(hi)) for lo, hi in zip(self.low, self.high, strict=True)]
@@ -127,26 +144,119 @@ class _Step:
                        for j in self.limited_joints}
         self.span = {j: float(self.high[j]) - float(self.low[j]) for j in self.limited_joints}
 
+    # --- the fused step ----------------------------------------------------------------------
+    def _fused_kernel(self, with_null: bool) -> Kernel:
+        """(joints before projection, target entries, lambda^2, null gain k) -> the projected
+        joints q, |e|, a flag (1: the general step applies), the next candidates q + (dq + k
+        dq_null) and q + dq (the first equal to the second without ``with_null``), e, J, the
+        near-half-turn flag (pose task). dq = J^T (J J^T + lambda^2 I)^-1 e is the damped
+        step, dq_null = (I - J^+ J) grad h the null-space part."""
+        arm, m, n = self.arm, self.m, self.n
+        raw, lam2, gain = sp.symbols(f"u0:{n}"), sp.Symbol("lam2"), sp.Symbol("gain")
+        q = [sp.Dummy(f"q{j}") for j in range(n)]
+        projected = []
+        for value, wraps, (low, high) in zip(raw, self.wraps, self.bounds, strict=True):
+            value = Wrap(value) if wraps else value
+            projected.append(clip(value, low, high) if math.isfinite(low + high) else value)
+        at_q = dict(zip(arm.variables, q, strict=True))
+        e = [sp.Dummy(f"e{i}") for i in range(m)]
+        flags = [sp.Dummy("flag") for _ in self.flags]
+        entries = [v.xreplace(at_q) for v in self.jacobian]
+        J = sp.Matrix(m, n, [v if v.is_number else sp.Dummy(f"J{k}")  # noqa: N806
+                             for k, v in enumerate(entries)])
+        defined = [(s, v) for s, v in zip(J, entries, strict=True) if not s.is_number]
+        error = sp.Dummy("error")
+        steps = [(tuple(q), tuple(projected)),
+                 ((*e, *(s for s, _ in defined), *flags),
+                  (*(v.xreplace(at_q) for v in [*self.errors, *self.flags]),
+                   *(v for _, v in defined))),
+                 (error, sp.sqrt(sum(v**2 for v in e)))]
+        gram = J * J.T
+        G = sp.zeros(m, m)  # noqa: N806
+        for a in range(m):
+            for b in range(a, m):
+                value = sp.expand(gram[a, b])
+                G[a, b] = G[b, a] = value if value.is_number else sp.Dummy(f"G{a}{b}")
+                if not value.is_number:
+                    steps.append((G[a, b], value))
+        solve, x = cholesky_solve(G + lam2 * sp.eye(m), e)
+        steps += solve
+        dq = [sp.Dummy(f"dq{j}") for j in range(n)]
+        steps.append((tuple(dq), tuple(J.T * sp.Matrix(x))))
+        plain = [a + b for a, b in zip(q, dq, strict=True)]
+        if with_null:
+            v = sp.Matrix([-(q[j] - self.middle[j]) / self.span[j] if j in self.middle else 0
+                           for j in range(n)])
+            solve, x = cholesky_solve(G, J * v)
+            combined = [sp.Dummy(f"c{j}") for j in range(n)]  # dq + k dq_null, then q + it
+            steps += [*solve, (tuple(combined),
+                               tuple(d + gain * w for d, w in zip(dq, v - J.T * sp.Matrix(x),
+                                                                  strict=True)))]
+            first = [a + c for a, c in zip(q, combined, strict=True)]
+        else:
+            first = plain
+        blocked = sum(Where(((q[j] >= high - 1e-12) & (dq[j] > 0))
+                            | ((q[j] <= low + 1e-12) & (dq[j] < 0)), 1, 0)
+                      for j, (low, high) in enumerate(self.bounds) if j in self.middle)
+        return Kernel([sp.Matrix([[*q, error, blocked, *first, *plain, *e, *J, *flags]])],
+                      [*raw, *self.target_symbols, lam2, gain], steps)
+
+    @cached_property
+    def fused(self):
+        """The fused step with the null-space part (while the error is above 1e-6)."""
+        return self._fused_kernel(with_null=True).single
+
+    @cached_property
+    def fused_plain(self):
+        """The fused step without it (the last iterations)."""
+        return self._fused_kernel(with_null=False).single
+
+    def state(self, raw: list[float], target_values: list[float], target: np.ndarray | None,
+              lam2: float, gain: float, with_null: bool) -> list:
+        """The fused step's outputs at the projection of ``raw``: [q, |e|, general, first
+        candidate, second candidate, e, J, ...]; general is 1 where the general step must be
+        taken (a solve that failed, a rotation near a half turn: their e is numpy's)."""
+        try:
+            out = (self.fused if with_null else self.fused_plain)(*raw, *target_values, lam2,
+                                                                   gain)
+        except (ValueError, ZeroDivisionError):  # a solve not positive definite
+            return self.general_state(self.project(raw), target_values, target)
+        if self.flags and out[-1]:  # a rotation error near a half turn: numpy's eigenvector
+            return self.general_state(out[:self.n], target_values, target)
+        return out
+
+    def general_state(self, q: list[float], target_values: list[float],
+                      target: np.ndarray | None) -> list:
+        """:meth:`state`'s layout at q from the general evaluation, marked general."""
+        error, e, J = self.error_and_jacobian(q, target_values, target)  # noqa: N806
+        return [*q, error, 1, *[0.0] * (2 * self.n), *e, *J]
+
+    # --- the general step ----------------------------------------------------------------------
     def error_and_jacobian(self, q: list[float], target_values: list[float],
-                           target: np.ndarray) -> tuple[list[float], float, list[float]]:
-        """The task error e, its norm and the Jacobian's task rows (row by row) at q."""
+                           target: np.ndarray) -> tuple[float, list[float], list[float]]:
+        """The task error's norm, the error e and the Jacobian's task rows (row by row) at q."""
         m = self.m
         values = self.evaluate(*q, *target_values)
         e = values[:m]
-        if self.near_pi and values[-1]:  # the rotation is near a half turn: the eigenvector
+        if self.flags and values[-1]:
             e = pose_error(self.arm.fk(np.array(q)), target)[self.rows].tolist()
-        return e, math.sqrt(sum(v * v for v in e)), values[m:m + m * self.n]
+        return math.sqrt(sum(v * v for v in e)), e, values[m:m + m * self.n]
 
     def project(self, q: list[float]) -> list[float]:
-        """Unlimited revolute joints wrapped to (-pi, pi], every joint clipped to its limits."""
+        """Unlimited revolute joints wrapped to (-pi, pi], every joint clipped to its limits
+        (as the fused step's projection)."""
         out = []
         for value, wraps, (low, high) in zip(q, self.wraps, self.bounds, strict=True):
             if wraps:
-                value = (value + math.pi) % TAU - math.pi
-                if value == -math.pi:
-                    value = math.pi
-            out.append(low if value < low else high if value > high else value)
+                value = math.pi - (math.pi - value) % TAU
+            out.append(min(max(value, low), high))
         return out
+
+    def blocked(self, q: list[float], step: list[float], free: list[float]) -> list[int]:
+        """Free limited joints at a limit that ``step`` pushes further."""
+        return [j for j in self.limited_joints if free[j] > 0 and (
+            (q[j] >= self.bounds[j][1] - 1e-12 and step[j] > 0)
+            or (q[j] <= self.bounds[j][0] + 1e-12 and step[j] < 0))]
 
     def least_squares(self, J: list[float], free: list[float], e: list[float],  # noqa: N803
                       lam2: float) -> tuple[list[float], list[float]]:
@@ -161,55 +271,70 @@ class _Step:
             Jf = np.array(J).reshape(self.m, self.n)  # noqa: N806
             return (Jf.T @ np.linalg.solve(Jf @ Jf.T + lam2 * np.eye(self.m), e)).tolist(), J
 
-    def null_space_part(self, Jf: list[float], v: list[float]) -> list[float]:  # noqa: N803
-        """(I - Jf^+ Jf) v."""
+    def general_step(self, q, J, e, lam: float, error: float):  # noqa: N803
+        """The damped step with joints at a limit frozen, and the null-space part (or None)."""
+        free = [1.0] * self.n
+        for _ in range(self.n):  # joints at a limit that the step would push further: frozen
+            step, Jf = self.least_squares(J, free, e, lam * lam)  # noqa: N806
+            blocked = self.blocked(q, step, free)
+            if not blocked:
+                break
+            for j in blocked:
+                free[j] = 0.0
+        if error <= NULL_SPACE_UNTIL:
+            return step, None
+        grad_h = [0.0] * self.n
+        for j in self.limited_joints:
+            grad_h[j] = -(q[j] - self.middle[j]) / self.span[j] * free[j]
+        if not any(grad_h):
+            return step, None
         try:
-            return self.null(*Jf, *v)
+            return step, self.null(*Jf, *grad_h)
         except (ValueError, ZeroDivisionError):  # singular: LU, else least squares
-            return _null_space_part(np.array(Jf).reshape(self.m, self.n), np.array(v)).tolist()
+            return step, _null_space_part(np.array(Jf).reshape(self.m, self.n),
+                                          np.array(grad_h)).tolist()
 
-    def iterate(self, target: np.ndarray, q: list[float], damping: float, null_gain: float,
-                tol: float, max_iter: int) -> tuple[list[float], int, float, bool]:
-        """Damped least squares from q: the joints, the iterations taken, the final error and
-        whether it fell below ``tol``."""
-        target_values = [float(target[i, j]) for i, j in self.target_entries]
-        n, limited_joints, middle, span = self.n, self.limited_joints, self.middle, self.span
-        bounds = self.bounds
-        q = self.project(q)
-        e, error, J = self.error_and_jacobian(q, target_values, target)  # noqa: N806
+    def candidates(self, out: list, lam: float, gain: float) -> list[list[float]]:
+        """The general step's candidates at the state ``out``: q + (dq + k dq_null) while
+        the error is above 1e-6 and dq_null is not zero, then q + dq."""
+        m, n = self.m, self.n
+        q, error, e, J = out[:n], out[n], out[3 * n + 2:3 * n + 2 + m], out[3 * n + 2 + m:]  # noqa: N806
+        step, null = self.general_step(q, J[:m * n], e, lam, error)
+        plain = [a + s for a, s in zip(q, step, strict=True)]
+        if null is None:
+            return [plain]
+        return [[a + (s + gain * v) for a, s, v in zip(q, step, null, strict=True)], plain]
+
+    def iterate(self, target_values: list[float], target: np.ndarray | None, q: list[float],
+                damping: float, null_gain: float, tol: float,
+                max_iter: int) -> tuple[list[float], int, float, bool]:
+        """Damped least squares from q towards the target (its entries ``target_values`` in
+        the order of :attr:`target_entries`; the 4x4 ``target`` for a pose task): the joints,
+        the iterations taken, the final error and whether it fell below ``tol``."""
+        n, state = self.n, self.state
         lam = damping
+        out = state(q, target_values, target, lam * lam, null_gain, True)
         for iteration in range(max_iter):
+            error = out[n]
             if error < tol:
-                return q, iteration, error, True
-            free = [1.0] * n
-            for _ in range(n):  # joints at a limit that the step would push further: frozen
-                step, Jf = self.least_squares(J, free, e, lam * lam)  # noqa: N806
-                blocked = [j for j in limited_joints if free[j] > 0 and (
-                    (q[j] >= bounds[j][1] - 1e-12 and step[j] > 0)
-                    or (q[j] <= bounds[j][0] + 1e-12 and step[j] < 0))]
-                if not blocked:
-                    break
-                for j in blocked:
-                    free[j] = 0.0
-            candidates = [step]
-            if error > NULL_SPACE_UNTIL:
-                grad_h = [0.0] * n
-                for j in limited_joints:
-                    grad_h[j] = -(q[j] - middle[j]) / span[j] * free[j]
-                if any(grad_h):  # (a zero gradient adds nothing: the same step twice)
-                    null = self.null_space_part(Jf, grad_h)
-                    candidates.insert(0, [s + null_gain * v for s, v in zip(step, null,
-                                                                             strict=True)])
-            for candidate in candidates:
-                trial = self.project([a + b for a, b in zip(q, candidate, strict=True)])
-                e_trial, error_trial, J_trial = self.error_and_jacobian(  # noqa: N806
-                    trial, target_values, target)
-                if error_trial < error:
-                    q, e, error, J, lam = trial, e_trial, error_trial, J_trial, max(lam / 3, 1e-6)  # noqa: N806
-                    break
+                return out[:n], iteration, error, True
+            if out[n + 1]:  # a joint blocked at a limit, a failed solve, a changed damping
+                candidates = self.candidates(out, lam, null_gain)
+            elif error > NULL_SPACE_UNTIL:
+                candidates = out[n + 2:2 * n + 2], out[2 * n + 2:3 * n + 2]
             else:
+                candidates = (out[2 * n + 2:3 * n + 2],)
+            lam_next = max(lam / 3, 1e-6)
+            for raw in candidates:
+                trial = state(raw, target_values, target, lam_next * lam_next, null_gain,
+                              error > NULL_SPACE_UNTIL)
+                if trial[n] < error:
+                    out, lam = trial, lam_next
+                    break
+            else:  # the step at q again, with more damping
                 lam = min(lam * 3, 1e3)
-        return q, max_iter, error, False
+                out = [*out[:n + 1], 1, *out[n + 2:]]
+        return out[:n], max_iter, out[n], False
 
 
 TAU = 2 * math.pi

@@ -34,7 +34,7 @@ from .dls import IKResult, TrackedPath, solve_ik, track_path
 from .errors import UnreachableError
 from .exact import simplify_kinematic
 from .poses import planar_angle, planar_error, planar_target, pose_error, wrap
-from .validation import broadcast_numbers
+from .validation import broadcast_numbers, plain_floats, plain_row
 
 __all__ = [
     "IKResult", "ToolSolutions", "TrackedPath", "frame3_pose", "half_angle_roots", "ik_frame3",
@@ -357,35 +357,6 @@ def _closed(arm) -> _Closed:
     return closed
 
 
-_FAST = {float, int, np.float64}
-
-
-def _floats(*values) -> list[float] | None:
-    """The values as finite Python floats if all are plain numbers (one target), else None
-    (and the array path gives the error, if any)."""
-    out = []
-    for value in values:
-        if type(value) not in _FAST:
-            return None
-        try:
-            number = float(value)
-        except OverflowError:
-            return None
-        if number - number != 0.0:  # NaN or inf
-            return None
-        out.append(number)
-    return out
-
-
-def _row(values, count: int) -> list[float] | None:
-    """One row of ``count`` plain numbers as floats (one target), else None."""
-    if isinstance(values, np.ndarray) and values.shape == (count,):
-        values = values.tolist()
-    if isinstance(values, list | tuple) and len(values) == count:
-        return _floats(*values)
-    return None
-
-
 def _evaluate(kernel: Kernel, columns, one: bool) -> list:
     """The kernel's outputs: floats for ``one`` target (``columns`` floats), else arrays."""
     if one:
@@ -448,7 +419,7 @@ def ik_frame3(arm, x, y=None, phi=None, branch: int = 1) -> np.ndarray:
     """
     closed = _closed(arm)
     _check_branch(branch)
-    pose = _floats(x, y, phi)
+    pose = plain_floats(x, y, phi)
     one = pose is not None
     if not one:
         pose = broadcast_numbers(**_split_targets(x, y, phi))
@@ -489,7 +460,7 @@ def ik_tool(arm, x, y, psi, rest, branch: int = 1, *, check_limits: bool = True)
     closed = _closed(arm)
     kernel = closed.tool
     _check_branch(branch)
-    pose, row = _floats(x, y, psi), _row(rest, arm.n - 3)
+    pose, row = plain_floats(x, y, psi), plain_row(rest, arm.n - 3)
     one = pose is not None and row is not None
     if one:
         if check_limits and not _within(closed.limits[3:], row):
@@ -539,7 +510,7 @@ def ik_tool_auto(arm, x, y, psi, fixed=None, branch: int = 1, *,
     if fixed is None:
         fixed = closed.middle
     m = arm.n - 4
-    pose, row = _floats(x, y, psi), _row(fixed, m)
+    pose, row = plain_floats(x, y, psi), plain_row(fixed, m)
     one = pose is not None and row is not None
     if one:
         if check_limits and not _within(closed.limits[3:-1], row):
@@ -652,7 +623,7 @@ class ToolSolutions:
         """The theta5 ranges that reach the pose with slide value d: one range, two mirror
         images, or none; each (low, high) in radians, low in (-pi, pi] and high = low + width
         (so high may pass pi: the range goes on across -pi)."""
-        (d,) = _floats(d) or broadcast_numbers(d=d)
+        (d,) = plain_floats(d) or broadcast_numbers(d=d)
         offset, s_low, s_high, ok = _closed(self.arm).arcs.single(*self.pose, float(d))
         if not ok:
             return ()
@@ -688,7 +659,7 @@ def tool_solutions(arm, x, y, psi) -> ToolSolutions:
     if closed.stroke is None:
         raise ValueError(f"{arm.name}: tool_solutions needs joints like the report's arm: a "
                          "planar RRR start, one limited slide, a last revolute joint")
-    pose = _floats(x, y, psi)
+    pose = plain_floats(x, y, psi)
     if pose is None:
         pose = [float(v) for v in broadcast_numbers(x=x, y=y, psi=psi)]
     s1, e1, ok1, s2, e2, ok2 = closed.intervals.single(*pose)

@@ -286,3 +286,36 @@ def symbols_by_name(symbols, values: dict) -> dict:
             raise KeyError(f"no symbolic parameter named {name!r} (this arm has: {known})")
         out[by_name[name]] = real_parameter(value, name)
     return out
+
+
+_PLAIN = {float, int, np.float64}
+
+
+def plain_floats(*values) -> list[float] | None:
+    """The values as finite Python floats if all are plain numbers (the one-target fast paths),
+    else None (and the array path gives the error, if any).
+
+    >>> plain_floats(1, 2.5), plain_floats(1.0, float("nan")), plain_floats("1")
+    ([1.0, 2.5], None, None)
+    """
+    out = []
+    for value in values:
+        if type(value) not in _PLAIN:
+            return None
+        try:
+            number = float(value)
+        except OverflowError:
+            return None
+        if number - number != 0.0:  # NaN or inf
+            return None
+        out.append(number)
+    return out
+
+
+def plain_row(values, count: int) -> list[float] | None:
+    """One row of ``count`` plain numbers as floats (one target), else None."""
+    if isinstance(values, np.ndarray) and values.shape == (count,):
+        values = values.tolist()
+    if isinstance(values, list | tuple) and len(values) == count:
+        return plain_floats(*values)
+    return None
