@@ -28,9 +28,24 @@ from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pycode import PythonCodePrinter
 
+MATH_NAMES = {name: getattr(math, name) for name in dir(math) if not name.startswith("_")}
+
 
 class MathPrinter(PythonCodePrinter):
-    """Python's ``math`` code, squares as products (x*x costs a third of x**2 in CPython)."""
+    """Python's ``math`` code for the one-input evaluator, in the cheapest form CPython runs:
+    ``math``'s functions by their bare names (:data:`MATH_NAMES`, no attribute lookup), pi
+    and integers as floats (CPython specializes float-with-float arithmetic), squares as
+    products (x*x costs a third of x**2)."""
+
+    def _module_format(self, fqn, register=True):
+        return fqn.removeprefix("math.") if fqn.startswith("math.") else super()._module_format(
+            fqn, register)
+
+    def _print_Pi(self, expr) -> str:  # noqa: N802
+        return repr(math.pi)
+
+    def _print_Integer(self, expr) -> str:  # noqa: N802 - float arithmetic is specialized
+        return repr(float(expr))
 
     def _print_Pow(self, expr, rational=False):  # noqa: N802 - sympy's printer protocol
         if expr.exp == 2:
@@ -43,6 +58,8 @@ class Kernel:
     """Evaluate ``matrices`` (all of one shape) at joint values q.
 
     q of shape (n,) gives (K, r, c); q of shape (..., n) gives (..., K, r, c).
+    ``kernel.single(*q)`` is the generated function itself: the entries for one input, row
+    by row, as a list of floats (the fastest call, no array).
     """
 
     def __init__(self, matrices: Sequence[sp.Matrix], variables: Sequence[sp.Symbol],
@@ -74,8 +91,8 @@ class Kernel:
         _check_known(set().union(*(e.free_symbols for e in entries)), known)
         shared, reduced = sp.cse(entries, symbols=names)
         program += shared
-        self._single = _compile(_single_source(inputs, program, reduced, MathPrinter()),
-                                {"math": math})
+        self.single = _compile(_single_source(inputs, program, reduced, MathPrinter()),
+                                MATH_NAMES)
         self._program = inputs, program, reduced
 
     @functools.cached_property
@@ -85,14 +102,10 @@ class Kernel:
         return _compile(_batch_source(inputs, program, reduced, self.shape, NumPyPrinter()),
                         {"numpy": np, "functools": functools})
 
-    def single(self, *q: float) -> list[float]:
-        """The entries for one input, row by row, as a list (the fastest call)."""
-        return self._single(*q)
-
     def __call__(self, q) -> np.ndarray:
         q = np.asarray(q, dtype=float)
         if q.ndim == 1:
-            return np.array(self._single(*q.tolist()), dtype=float).reshape(self.shape)
+            return np.array(self.single(*q.tolist()), dtype=float).reshape(self.shape)
         out = np.empty(q.shape[:-1] + self.shape)
         self._batch(q, out)
         return out
@@ -109,7 +122,8 @@ class Wrap(sp.Function):
         return None
 
     def _pythoncode(self, printer) -> str:
-        return f"(math.pi - (math.pi - ({printer._print(self.args[0])})) % (2 * math.pi))"
+        pi, tau = printer._print(sp.pi), printer._print(2 * sp.pi)
+        return f"({pi} - ({pi} - ({printer._print(self.args[0])})) % ({tau}))"
 
     def _numpycode(self, printer) -> str:
         return (f"(numpy.pi - numpy.mod(numpy.pi - ({printer._print(self.args[0])}), "
@@ -169,7 +183,8 @@ class Hypot(sp.Function):
         return sp.sqrt(x**2 + y**2) if x.is_number and y.is_number else None
 
     def _pythoncode(self, printer) -> str:
-        return f"math.hypot({', '.join(map(printer._print, self.args))})"
+        hypot = printer._module_format("math.hypot")
+        return f"{hypot}({', '.join(map(printer._print, self.args))})"
 
     def _numpycode(self, printer) -> str:
         return f"numpy.hypot({', '.join(map(printer._print, self.args))})"
@@ -180,39 +195,39 @@ def clip(value, low, high):
     return Smallest(Largest(value, low), high)
 
 
-def cholesky_solve(A: sp.Matrix, b: Sequence[sp.Expr]) -> tuple[list, list[sp.Symbol]]:  # noqa: N803
-    """Steps (symbol = expression) solving A x = b for a symmetric positive definite m x m
-    ``A`` by Cholesky, A = L L^T, unrolled (no loop, no array at run time); and the symbols
-    of x. For one input a matrix that is not positive definite stops the kernel with
-    ValueError (square root of a negative number) or ZeroDivisionError (a zero pivot).
+def ldl_solve(A: sp.Matrix, b: Sequence[sp.Expr]) -> tuple[list, list[sp.Symbol]]:  # noqa: N803
+    """Steps (symbol = expression) solving A x = b for a symmetric m x m ``A`` by its
+    factorization A = L D L^T (L unit lower triangular, D diagonal, no pivoting), unrolled (no
+    loop, no array at run time); and the symbols of x. As LAPACK's LU, it stops only at an
+    exactly zero pivot: for one input, with ZeroDivisionError.
 
     >>> a, b = sp.symbols("a b")
-    >>> steps, x = cholesky_solve(sp.Matrix([[4, 2], [2, 5]]), [a, b])
+    >>> steps, x = ldl_solve(sp.Matrix([[4, 2], [2, 5]]), [a, b])
     >>> Kernel([sp.Matrix([x])], [a, b], steps).single(6.0, 7.0)
     [1.0, 1.0]
     """
     m = A.shape[0]
     steps: list[tuple[sp.Symbol, sp.Expr]] = []
     L: dict[tuple[int, int], sp.Symbol] = {}  # noqa: N806
+    E: dict[tuple[int, int], sp.Symbol] = {}  # L_ij d_j  # noqa: N806
     inverse = []
     for j in range(m):
-        pivot = sp.Dummy(f"L{j}{j}")
-        steps.append((pivot, sp.sqrt(A[j, j] - sum(L[j, k]**2 for k in range(j)))))
+        pivot = sp.Dummy(f"d{j}")
+        steps.append((pivot, A[j, j] - sum(E[j, k] * L[j, k] for k in range(j))))
         inverse.append(sp.Dummy(f"inv{j}"))
         steps.append((inverse[j], 1 / pivot))
         for i in range(j + 1, m):
-            L[i, j] = sp.Dummy(f"L{i}{j}")
-            steps.append((L[i, j], (A[i, j] - sum(L[i, k] * L[j, k] for k in range(j)))
-                          * inverse[j]))
-    y = []
-    for i in range(m):  # L y = b
-        y.append(sp.Dummy(f"y{i}"))
-        steps.append((y[i], (b[i] - sum(L[i, k] * y[k] for k in range(i))) * inverse[i]))
+            E[i, j], L[i, j] = sp.Dummy(f"E{i}{j}"), sp.Dummy(f"L{i}{j}")
+            steps += [(E[i, j], A[i, j] - sum(E[i, k] * L[j, k] for k in range(j))),
+                      (L[i, j], E[i, j] * inverse[j])]
+    z = []
+    for i in range(m):  # L z = b
+        z.append(sp.Dummy(f"z{i}"))
+        steps.append((z[i], b[i] - sum(L[i, k] * z[k] for k in range(i))))
     x: list[sp.Symbol] = [None] * m
-    for i in reversed(range(m)):  # L^T x = y
+    for i in reversed(range(m)):  # D L^T x = z
         x[i] = sp.Dummy(f"x{i}")
-        steps.append((x[i], (y[i] - sum(L[k, i] * x[k] for k in range(i + 1, m)))
-                      * inverse[i]))
+        steps.append((x[i], z[i] * inverse[i] - sum(L[k, i] * x[k] for k in range(i + 1, m))))
     return steps, x
 
 

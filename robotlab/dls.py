@@ -20,7 +20,7 @@ from functools import cache, cached_property
 import numpy as np
 import sympy as sp
 
-from .codegen import Kernel, Where, Wrap, cholesky_solve, clip
+from .codegen import Kernel, Where, Wrap, clip, ldl_solve
 from .errors import UnreachableError
 from .poses import planar_target, pose_error, require_rigid
 from .validation import broadcast_numbers, plain_row
@@ -64,7 +64,7 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
     if planar is not None:  # one (x, y, psi) of plain numbers: no array
         x, y, psi = planar
         c, s = math.cos(psi), math.sin(psi)
-        entries, target = {(0, 0): c, (0, 1): -s, (1, 0): s, (1, 1): c, (0, 3): x, (1, 3): y}, None
+        entries, target = [c, -s, 0.0, x, s, c, 0.0, y, 0.0, 0.0, 1.0, 0.0], None
     else:
         (target,) = broadcast_numbers(target=target)
         if target.shape == (3,) and task == "planar":
@@ -73,7 +73,7 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
             raise ValueError(f"target must be a 4x4 pose (or (x, y, psi) for task='planar'); "
                              f"got shape {target.shape}")
         require_rigid(target, "target")
-        entries = target
+        entries = target[:3].ravel().tolist()
     for name, value in (("damping", damping), ("null_gain", null_gain), ("tol", tol)):
         if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
             raise ValueError(f"{name} must be a finite number >= 0; got {value!r}")
@@ -88,7 +88,7 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
                              f"shape {q.shape}")
         q = q.tolist()
     step = _compiled(arm, task)
-    target_values = [float(entries[i, j]) for i, j in step.target_entries]
+    target_values = [entries[k] for k in step.target_entries]
     q, iterations, error, converged = step.iterate(target_values, target, q, damping, null_gain,
                                                    tol, max_iter)
     q = np.array(q)
@@ -128,8 +128,8 @@ class _Step:
         else:
             errors, flags = _pose_error(current, target, rotation=task == "pose")
         used = set().union(*(e.free_symbols for e in errors))
-        self.target_entries = [(i, j) for i in range(3) for j in range(4) if target[i, j] in used]
-        self.target_symbols = [target[i, j] for i, j in self.target_entries]
+        self.target_entries = [k for k in range(12) if target[k] in used]  # row by row
+        self.target_symbols = [target[k] for k in self.target_entries]
         self.errors, self.flags = errors, flags
         self.jacobian = arm._jacobian_of(arm._chain)[rows, :]
         self.evaluate = arm._kernel([sp.Matrix([[*errors, *self.jacobian, *flags]])],
@@ -148,7 +148,7 @@ class _Step:
     def _fused_kernel(self, with_null: bool) -> Kernel:
         """(joints before projection, target entries, lambda^2, null gain k) -> the projected
         joints q, |e|, a flag (1: the general step applies), the next candidates q + (dq + k
-        dq_null) and q + dq (the first equal to the second without ``with_null``), e, J, the
+        dq_null) and q + dq (the first equal to the second without ``with_null``), the
         near-half-turn flag (pose task). dq = J^T (J J^T + lambda^2 I)^-1 e is the damped
         step, dq_null = (I - J^+ J) grad h the null-space part."""
         arm, m, n = self.arm, self.m, self.n
@@ -179,7 +179,7 @@ class _Step:
                 G[a, b] = G[b, a] = value if value.is_number else sp.Dummy(f"G{a}{b}")
                 if not value.is_number:
                     steps.append((G[a, b], value))
-        solve, x = cholesky_solve(G + lam2 * sp.eye(m), e)
+        solve, x = ldl_solve(G + lam2 * sp.eye(m), e)
         steps += solve
         dq = [sp.Dummy(f"dq{j}") for j in range(n)]
         steps.append((tuple(dq), tuple(J.T * sp.Matrix(x))))
@@ -187,7 +187,7 @@ class _Step:
         if with_null:
             v = sp.Matrix([-(q[j] - self.middle[j]) / self.span[j] if j in self.middle else 0
                            for j in range(n)])
-            solve, x = cholesky_solve(G, J * v)
+            solve, x = ldl_solve(G, J * v)
             combined = [sp.Dummy(f"c{j}") for j in range(n)]  # dq + k dq_null, then q + it
             steps += [*solve, (tuple(combined),
                                tuple(d + gain * w for d, w in zip(dq, v - J.T * sp.Matrix(x),
@@ -198,27 +198,22 @@ class _Step:
         blocked = sum(Where(((q[j] >= high - 1e-12) & (dq[j] > 0))
                             | ((q[j] <= low + 1e-12) & (dq[j] < 0)), 1, 0)
                       for j, (low, high) in enumerate(self.bounds) if j in self.middle)
-        return Kernel([sp.Matrix([[*q, error, blocked, *first, *plain, *e, *J, *flags]])],
+        return Kernel([sp.Matrix([[*q, error, blocked, *first, *plain, *flags]])],
                       [*raw, *self.target_symbols, lam2, gain], steps)
 
     @cached_property
-    def fused(self):
-        """The fused step with the null-space part (while the error is above 1e-6)."""
-        return self._fused_kernel(with_null=True).single
-
-    @cached_property
-    def fused_plain(self):
-        """The fused step without it (the last iterations)."""
-        return self._fused_kernel(with_null=False).single
+    def fused(self) -> tuple:
+        """The fused step without the null-space part (the last iterations) and with it
+        (while the error is above 1e-6), indexed by ``with_null``."""
+        return self._fused_kernel(with_null=False).single, self._fused_kernel(with_null=True).single
 
     def state(self, raw: list[float], target_values: list[float], target: np.ndarray | None,
               lam2: float, gain: float, with_null: bool) -> list:
         """The fused step's outputs at the projection of ``raw``: [q, |e|, general, first
-        candidate, second candidate, e, J, ...]; general is 1 where the general step must be
-        taken (a solve that failed, a rotation near a half turn: their e is numpy's)."""
+        candidate, second candidate, ...]; general is 1 where the general step must be taken
+        (a solve that failed, a rotation near a half turn: its e is numpy's)."""
         try:
-            out = (self.fused if with_null else self.fused_plain)(*raw, *target_values, lam2,
-                                                                   gain)
+            out = self.fused[with_null](*raw, *target_values, lam2, gain)
         except (ValueError, ZeroDivisionError):  # a solve not positive definite
             return self.general_state(self.project(raw), target_values, target)
         if self.flags and out[-1]:  # a rotation error near a half turn: numpy's eigenvector
@@ -228,8 +223,8 @@ class _Step:
     def general_state(self, q: list[float], target_values: list[float],
                       target: np.ndarray | None) -> list:
         """:meth:`state`'s layout at q from the general evaluation, marked general."""
-        error, e, J = self.error_and_jacobian(q, target_values, target)  # noqa: N806
-        return [*q, error, 1, *[0.0] * (2 * self.n), *e, *J]
+        error, _, _ = self.error_and_jacobian(q, target_values, target)
+        return [*q, error, 1, *[0.0] * (2 * self.n)]
 
     # --- the general step ----------------------------------------------------------------------
     def error_and_jacobian(self, q: list[float], target_values: list[float],
@@ -294,12 +289,14 @@ class _Step:
             return step, _null_space_part(np.array(Jf).reshape(self.m, self.n),
                                           np.array(grad_h)).tolist()
 
-    def candidates(self, out: list, lam: float, gain: float) -> list[list[float]]:
+    def candidates(self, out: list, target_values: list[float], target: np.ndarray | None,
+                   lam: float, gain: float) -> list[list[float]]:
         """The general step's candidates at the state ``out``: q + (dq + k dq_null) while
         the error is above 1e-6 and dq_null is not zero, then q + dq."""
-        m, n = self.m, self.n
-        q, error, e, J = out[:n], out[n], out[3 * n + 2:3 * n + 2 + m], out[3 * n + 2 + m:]  # noqa: N806
-        step, null = self.general_step(q, J[:m * n], e, lam, error)
+        n = self.n
+        q, error = out[:n], out[n]
+        _, e, J = self.error_and_jacobian(q, target_values, target)  # noqa: N806
+        step, null = self.general_step(q, J, e, lam, error)
         plain = [a + s for a, s in zip(q, step, strict=True)]
         if null is None:
             return [plain]
@@ -319,7 +316,7 @@ class _Step:
             if error < tol:
                 return out[:n], iteration, error, True
             if out[n + 1]:  # a joint blocked at a limit, a failed solve, a changed damping
-                candidates = self.candidates(out, lam, null_gain)
+                candidates = self.candidates(out, target_values, target, lam, null_gain)
             elif error > NULL_SPACE_UNTIL:
                 candidates = out[n + 2:2 * n + 2], out[2 * n + 2:3 * n + 2]
             else:
@@ -374,7 +371,7 @@ def _damped_kernel(m: int, n: int) -> Kernel:
     """(J row by row, e, lambda^2) -> J^T (J J^T + lambda^2 I)^-1 e."""
     J, gram = _least_squares_system(m, n)  # noqa: N806
     e, lam2 = sp.symbols(f"e0:{m}"), sp.Symbol("lam2")
-    steps, x = cholesky_solve(gram + lam2 * sp.eye(m), e)
+    steps, x = ldl_solve(gram + lam2 * sp.eye(m), e)
     return Kernel([(J.T * sp.Matrix(x)).T], [*J, *e, lam2], steps)
 
 
@@ -383,7 +380,7 @@ def _null_kernel(m: int, n: int) -> Kernel:
     """(J row by row, v) -> (I - J^+ J) v = v - J^T (J J^T)^-1 J v."""
     J, gram = _least_squares_system(m, n)  # noqa: N806
     v = sp.Matrix(sp.symbols(f"v0:{n}"))
-    steps, x = cholesky_solve(gram, J * v)
+    steps, x = ldl_solve(gram, J * v)
     return Kernel([(v - J.T * sp.Matrix(x)).T], [*J, *v], steps)
 
 
