@@ -132,10 +132,6 @@ class _Step:
         self.target_symbols = [target[k] for k in self.target_entries]
         self.errors, self.flags = errors, flags
         self.jacobian = arm._jacobian_of(arm._chain)[rows, :]
-        self.evaluate = arm._kernel([sp.Matrix([[*errors, *self.jacobian, *flags]])],
-                                    self.target_symbols).single
-        self.damped = _damped_kernel(self.m, self.n).single
-        self.null = _null_kernel(self.m, self.n).single
         self.low, self.high, self.limited, revolute = _limits(arm)
         self.wraps = [bool(r and not lim) for r, lim in zip(revolute, self.limited, strict=True)]
         self.bounds = [(float(lo), float(hi)) for lo, hi in zip(self.low, self.high, strict=True)]
@@ -167,7 +163,7 @@ class _Step:
         defined = [(s, v) for s, v in zip(J, entries, strict=True) if not s.is_number]
         error = sp.Dummy("error")
         steps = [(tuple(q), tuple(projected)),
-                 ((*e, *(s for s, _ in defined), *flags),
+                 ((*e, *flags, *(s for s, _ in defined)),
                   (*(v.xreplace(at_q) for v in [*self.errors, *self.flags]),
                    *(v for _, v in defined))),
                  (error, sp.sqrt(sum(v**2 for v in e)))]
@@ -204,8 +200,27 @@ class _Step:
     @cached_property
     def fused(self) -> tuple:
         """The fused step without the null-space part (the last iterations) and with it
-        (while the error is above 1e-6), indexed by ``with_null``."""
-        return self._fused_kernel(with_null=False).single, self._fused_kernel(with_null=True).single
+        (while the error is above 1e-6), indexed by ``with_null`` (the same for an arm without
+        joint limits, whose null-space objective is zero)."""
+        plain = self._fused_kernel(with_null=False).single
+        return plain, self._fused_kernel(with_null=True).single if self.middle else plain
+
+    # --- the general step, compiled when first needed ------------------------------------------
+    @cached_property
+    def evaluate(self):
+        """(q, target entries) -> e, J (row by row), the near-half-turn flag."""
+        return self.arm._kernel([sp.Matrix([[*self.errors, *self.jacobian, *self.flags]])],
+                                self.target_symbols).single
+
+    @cached_property
+    def damped(self):
+        """(J, e, lambda^2) -> J^T (J J^T + lambda^2 I)^-1 e."""
+        return _damped_kernel(self.m, self.n).single
+
+    @cached_property
+    def null(self):
+        """(J, v) -> (I - J^+ J) v."""
+        return _null_kernel(self.m, self.n).single
 
     def state(self, raw: list[float], target_values: list[float], target: np.ndarray | None,
               lam2: float, gain: float, with_null: bool) -> list:
@@ -226,7 +241,6 @@ class _Step:
         error, _, _ = self.error_and_jacobian(q, target_values, target)
         return [*q, error, 1, *[0.0] * (2 * self.n)]
 
-    # --- the general step ----------------------------------------------------------------------
     def error_and_jacobian(self, q: list[float], target_values: list[float],
                            target: np.ndarray) -> tuple[float, list[float], list[float]]:
         """The task error's norm, the error e and the Jacobian's task rows (row by row) at q."""
