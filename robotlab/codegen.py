@@ -54,6 +54,14 @@ class MathPrinter(PythonCodePrinter):
         return super()._print_Pow(expr, rational=rational)
 
 
+class BatchPrinter(NumPyPrinter):
+    """numpy code for a batch; a conjunction as nested ``logical_and`` (numpy's
+    ``logical_and.reduce`` of a tuple first stacks its operands into a new array)."""
+
+    def _print_And(self, expr) -> str:  # noqa: N802
+        return reduce(lambda a, b: f"numpy.logical_and({a}, {b})", map(self._print, expr.args))
+
+
 class Kernel:
     """Evaluate ``matrices`` (all of one shape) at joint values q.
 
@@ -73,25 +81,26 @@ class Kernel:
         inputs = sp.symbols(f"_q0:{self.n}") if self.n else ()
         rename = dict(zip(variables, inputs, strict=True))
         # Steps (symbol = expression, in order) keep each expression small: an algorithm in
-        # stages compiles without sympy ever building (or simplifying) the whole tree.
-        names = sp.numbered_symbols("_t")
-        known, program = set(inputs), []
+        # stages compiles without sympy ever building (or simplifying) the whole tree. Common
+        # subexpressions are shared across all steps and outputs.
+        known, defined, expressions = set(inputs), [], []
         for symbol, expression in steps:
-            # A step defines one symbol, or several at once (a tuple) sharing subexpressions.
+            # A step defines one symbol, or several at once (a tuple).
             group = isinstance(symbol, tuple)
-            symbols, expressions = (symbol, expression) if group else ((symbol,), (expression,))
-            expressions = [sp.sympify(e).xreplace(rename) for e in expressions]
-            _check_known(set().union(*(e.free_symbols for e in expressions)), known)
+            symbols, values = (symbol, expression) if group else ((symbol,), (expression,))
+            values = [sp.sympify(e).xreplace(rename) for e in values]
+            _check_known(set().union(*(e.free_symbols for e in values)), known)
             for s in symbols:
                 rename[s] = sp.Symbol(f"_s{len(known) - len(inputs)}")
                 known |= {rename[s]}
-            shared, reduced = sp.cse(expressions, symbols=names)
-            program += [*shared, *((rename[s], e) for s, e in zip(symbols, reduced, strict=True))]
+                defined.append(rename[s])
+            expressions += values
         entries = [e.xreplace(rename) for m in matrices for e in m]
         _check_known(set().union(*(e.free_symbols for e in entries)), known)
-        shared, reduced = sp.cse(entries, symbols=names)
-        program += shared
-        self.single = _compile(_single_source(inputs, program, reduced, MathPrinter()),
+        shared, reduced = sp.cse([*expressions, *entries], symbols=sp.numbered_symbols("_t"))
+        program = _in_order(shared, list(zip(defined, reduced, strict=False)), set(inputs))
+        reduced = reduced[len(defined):]
+        self.single = _compile(_source(inputs, program, reduced, MathPrinter()),
                                 MATH_NAMES)
         self._program = inputs, program, reduced
 
@@ -99,15 +108,23 @@ class Kernel:
     def _batch(self):
         """The numpy evaluator, compiled on the first batch (many kernels only see one input)."""
         inputs, program, reduced = self._program
-        return _compile(_batch_source(inputs, program, reduced, self.shape, NumPyPrinter()),
-                        {"numpy": np, "functools": functools})
+        return _compile(_source(inputs, program, reduced, BatchPrinter()),
+                        {"numpy": np, "functools": functools, "wrap_batch": wrap_batch})
+
+    def columns(self, *values) -> list:
+        """The entries for a batch given as one array (or number) per input, broadcasting
+        together: one array per entry, row by row (an entry that depends on numbers only may
+        stay a number). Inputs shared by the whole batch cost nothing per sample."""
+        return self._batch(*values)
 
     def __call__(self, q) -> np.ndarray:
         q = np.asarray(q, dtype=float)
         if q.ndim == 1:
             return np.array(self.single(*q.tolist()), dtype=float).reshape(self.shape)
         out = np.empty(q.shape[:-1] + self.shape)
-        self._batch(q, out)
+        flat = out.reshape(*q.shape[:-1], -1)
+        for k, value in enumerate(self._batch(*(q[..., i] for i in range(self.n)))):
+            flat[..., k] = value
         return out
 
 
@@ -126,8 +143,18 @@ class Wrap(sp.Function):
         return f"({pi} - ({pi} - ({printer._print(self.args[0])})) % ({tau}))"
 
     def _numpycode(self, printer) -> str:
-        return (f"(numpy.pi - numpy.mod(numpy.pi - ({printer._print(self.args[0])}), "
-                "2 * numpy.pi))")
+        return f"wrap_batch({printer._print(self.args[0])})"
+
+
+def wrap_batch(angle: np.ndarray) -> np.ndarray:
+    """:class:`Wrap` over a batch: pi - ((pi - a) mod 2 pi), the mod as C's fmod made
+    non-negative (the same numbers as numpy.mod, in two thirds of its time).
+
+    >>> wrap_batch(np.array([np.pi, -np.pi, 4.0])).round(6).tolist()
+    [3.141593, 3.141593, -2.283185]
+    """
+    rest = np.fmod(np.pi - angle, 2 * np.pi)
+    return np.pi - np.where(rest < 0, rest + 2 * np.pi, rest)
 
 
 class Where(sp.Function):
@@ -231,28 +258,43 @@ def ldl_solve(A: sp.Matrix, b: Sequence[sp.Expr]) -> tuple[list, list[sp.Symbol]
     return steps, x
 
 
+def _in_order(shared, steps, known) -> list:
+    """The steps in their order, each shared subexpression placed as soon as what it uses is
+    defined (cse lists them in an order where each uses only those before it)."""
+    program, pending = [], [(s, e, e.free_symbols) for s, e in shared]
+
+    def place():
+        nonlocal pending
+        waiting = []
+        for s, e, uses in pending:
+            if uses <= known:
+                program.append((s, e))
+                known.add(s)
+            else:
+                waiting.append((s, e, uses))
+        pending = waiting
+
+    place()
+    for symbol, expression in steps:
+        place()
+        program.append((symbol, expression))
+        known.add(symbol)
+    place()
+    if pending:
+        raise AssertionError(f"cannot order the kernel's subexpressions: {pending[:3]}")
+    return program
+
+
 def _check_known(symbols, known) -> None:
     stray = set(symbols) - set(known)
     if stray:
         raise ValueError(f"cannot compile: symbols {sorted(map(str, stray))} have no numeric value")
 
 
-def _single_source(inputs, shared, reduced, printer) -> str:
+def _source(inputs, shared, reduced, printer) -> str:
     lines = [f"def kernel({', '.join(map(str, inputs))}):"]
     lines += [f"    {s} = {printer.doprint(e)}" for s, e in shared]
     lines.append(f"    return [{', '.join(printer.doprint(e) for e in reduced)}]")
-    return "\n".join(lines)
-
-
-def _batch_source(inputs, shared, reduced, shape, printer) -> str:
-    _, rows, cols = shape
-    lines = ["def kernel(q, out):"]
-    lines += [f"    {s} = q[..., {i}]" for i, s in enumerate(inputs)]
-    lines += [f"    {s} = {printer.doprint(e)}" for s, e in shared]
-    for index, e in enumerate(reduced):
-        k, rest = divmod(index, rows * cols)
-        i, j = divmod(rest, cols)
-        lines.append(f"    out[..., {k}, {i}, {j}] = {printer.doprint(e)}")
     return "\n".join(lines)
 
 

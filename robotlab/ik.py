@@ -142,8 +142,20 @@ def _product(matrices) -> sp.Matrix:
 
 
 def _planar_entries(T: sp.Matrix) -> list[sp.Expr]:  # noqa: N803
-    """x, y, cos and sin of the angle of a planar pose, simplified."""
-    return [simplify_kinematic(T[i, j]) for i, j in ((0, 3), (1, 3), (0, 0), (1, 0))]
+    """x, y, cos and sin of the angle of a planar pose, simplified (sin^2 + cos^2 = 1 too)."""
+    return [simplify_kinematic(_pythagoras(simplify_kinematic(T[i, j])))
+            for i, j in ((0, 3), (1, 3), (0, 0), (1, 0))]
+
+
+def _pythagoras(expr: sp.Expr) -> sp.Expr:
+    """sin(a)^2 written 1 - cos(a)^2, so that sin^2 + cos^2 cancels on expanding.
+
+    >>> a = sp.Symbol("a")
+    >>> simplify_kinematic(_pythagoras(3 * sp.sin(a)**2 + 3 * sp.cos(a)**2))
+    3
+    """
+    return expr.replace(lambda e: e.is_Pow and e.exp == 2 and isinstance(e.base, sp.sin),
+                        lambda e: 1 - sp.cos(e.base.args[0])**2)
 
 
 def _band(quadratic, low, high, inside_low, inside_high):
@@ -362,9 +374,9 @@ def _evaluate(kernel: Kernel, columns, one: bool) -> list:
     if one:
         return kernel.single(*columns)
     with np.errstate(divide="ignore", invalid="ignore"):
-        out = kernel(np.stack(np.broadcast_arrays(*columns), axis=-1))
-    flat = out.reshape(*out.shape[:-3], -1)
-    return [flat[..., k] for k in range(flat.shape[-1])]
+        out = kernel.columns(*columns)
+    shape = np.broadcast_shapes(*(np.shape(c) for c in columns))
+    return [v if np.shape(v) == shape else np.broadcast_to(v, shape) for v in out]
 
 
 def _outside(r, closed: _Closed):
@@ -377,7 +389,13 @@ def _any(mask) -> bool:
 
 
 def _result(columns, one: bool) -> np.ndarray:
-    return np.array(columns) if one else np.stack(np.broadcast_arrays(*columns), axis=-1)
+    """The joint columns side by side: (n,) for one target, (..., n) for a batch."""
+    if one:
+        return np.array(columns)
+    out = np.empty((*np.broadcast_shapes(*(np.shape(c) for c in columns)), len(columns)))
+    for k, column in enumerate(columns):
+        out[..., k] = column
+    return out
 
 
 def _unreachable(x, y, r, closed: _Closed, what: str = "target") -> UnreachableError:
@@ -518,40 +536,42 @@ def ik_tool_auto(arm, x, y, psi, fixed=None, branch: int = 1, *,
         fixed = row
     else:
         pose = broadcast_numbers(x=x, y=y, psi=psi)
-        values = _joints_after(arm, fixed, 3, "fixed", pose[0].shape, check_limits, m)
-        fixed = [values[..., k] for k in range(m)]
-    theta1, theta2, theta3, last, x3, y3, r3 = _evaluate(kernel, [*pose, *fixed, float(branch)],
-                                                         one)
+        if not search:  # (the middle of the limits, the search's start, needs no check)
+            values = _joints_after(arm, fixed, 3, "fixed", pose[0].shape, check_limits, m)
+            fixed = [values[..., k] for k in range(m)]
+    theta1, theta2, theta3, last, _, _, r3 = _evaluate(kernel, [*pose, *fixed, float(branch)],
+                                                       one)
     columns = [theta1, theta2, theta3, *fixed, last]
     bad = _outside(r3, closed)
     if search and _any(bad):
-        columns, (x3, y3, r3) = _searched(closed, pose, float(branch), bad, columns,
-                                          (x3, y3, r3), one)
+        columns, r3 = _searched(closed, pose, float(branch), bad, columns, r3, one)
         bad = _outside(r3, closed)
     if _any(bad):
         raise _out_of_reach(closed, r3, searched=search)
-    if check_limits and not (one and _within(closed.limits, columns)):
-        require_within_limits(arm, _result(columns, one), 0,
-                              "the closed form's answer (try solve_ik)")
-    return _result(columns, one)
+    if one and (not check_limits or _within(closed.limits, columns)):
+        return np.array(columns)
+    result = _result(columns, one)
+    if check_limits:
+        require_within_limits(arm, result, 0, "the closed form's answer (try solve_ik)")
+    return result
 
 
-def _searched(closed: _Closed, pose, branch: float, bad, columns, frame3, one: bool):
-    """The columns (theta1..3, d, theta_n) and frame 3's x3, y3, r3 where ``bad`` replaced by
-    the search over the stroke."""
+def _searched(closed: _Closed, pose, branch: float, bad, columns, r3, one: bool):
+    """The columns (theta1..3, d, theta_n) and frame 3's distance r3 from the base where
+    ``bad`` replaced by the search over the stroke (evaluated for those poses only)."""
     wanted = columns[3]
     if one:
-        theta1, theta2, theta3, d, last, *found = _evaluate(closed.search,
-                                                            [*pose, wanted, branch], True)
-        return [theta1, theta2, theta3, d, last], found
+        theta1, theta2, theta3, d, last, _, _, r3 = _evaluate(closed.search,
+                                                              [*pose, wanted, branch], True)
+        return [theta1, theta2, theta3, d, last], r3
     inputs = [np.broadcast_to(v, bad.shape)[bad] for v in (*pose, wanted)]
     outputs = _evaluate(closed.search, [*inputs, branch], False)
     merged = []
-    for old, new in zip([*columns, *frame3], outputs[:5] + outputs[5:], strict=True):
+    for old, new in zip([*columns, r3], [*outputs[:5], outputs[7]], strict=True):
         column = np.array(np.broadcast_to(old, bad.shape), dtype=float)
         column[bad] = new
         merged.append(column)
-    return merged[:5], merged[5:]
+    return merged[:5], merged[5]
 
 
 def _out_of_reach(closed: _Closed, r3, searched: bool) -> UnreachableError:
