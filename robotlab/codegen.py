@@ -111,6 +111,17 @@ class Kernel:
         return _compile(_source(inputs, program, reduced, BatchPrinter()),
                         {"numpy": np, "functools": functools, "wrap_batch": wrap_batch})
 
+    def inline(self, inputs: Sequence[str], outputs: Sequence[str], indent: str) -> list[str]:
+        """The one-input evaluator as lines of Python to paste into generated code: the inputs
+        are the named variables, the entries are assigned to ``outputs`` (for an algorithm
+        whose loop is generated too, with no call per step)."""
+        names, program, reduced = self._program
+        rename = {s: sp.Symbol(v) for s, v in zip(names, inputs, strict=True)}
+        printer = MathPrinter()
+        lines = [f"{indent}{s} = {printer.doprint(e.xreplace(rename))}" for s, e in program]
+        return lines + [f"{indent}{v} = {printer.doprint(e.xreplace(rename))}"
+                        for v, e in zip(outputs, reduced, strict=True)]
+
     def columns(self, *values) -> list:
         """The entries for a batch given as one array (or number) per input, broadcasting
         together: one array per entry, row by row (an entry that depends on numbers only may

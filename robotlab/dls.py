@@ -20,7 +20,7 @@ from functools import cache, cached_property
 import numpy as np
 import sympy as sp
 
-from .codegen import Kernel, Where, Wrap, clip, ldl_solve
+from .codegen import MATH_NAMES, Kernel, Where, Wrap, clip, ldl_solve
 from .errors import UnreachableError
 from .poses import planar_target, pose_error, require_rigid
 from .validation import broadcast_numbers, plain_row
@@ -152,7 +152,8 @@ class _Step:
         q = [sp.Dummy(f"q{j}") for j in range(n)]
         projected = []
         for value, wraps, (low, high) in zip(raw, self.wraps, self.bounds, strict=True):
-            value = Wrap(value) if wraps else value
+            if wraps:  # wrapped only when outside (-pi, pi]: a projected q projects to itself
+                value = Where((value > -sp.pi) & (value <= sp.pi), value, Wrap(value))
             projected.append(clip(value, low, high) if math.isfinite(low + high) else value)
         at_q = dict(zip(arm.variables, q, strict=True))
         e = [sp.Dummy(f"e{i}") for i in range(m)]
@@ -198,12 +199,71 @@ class _Step:
                       [*raw, *self.target_symbols, lam2, gain], steps)
 
     @cached_property
-    def fused(self) -> tuple:
+    def fused_kernels(self) -> tuple[Kernel, Kernel]:
         """The fused step without the null-space part (the last iterations) and with it
         (while the error is above 1e-6), indexed by ``with_null`` (the same for an arm without
         joint limits, whose null-space objective is zero)."""
-        plain = self._fused_kernel(with_null=False).single
-        return plain, self._fused_kernel(with_null=True).single if self.middle else plain
+        plain = self._fused_kernel(with_null=False)
+        return plain, self._fused_kernel(with_null=True) if self.middle else plain
+
+    @cached_property
+    def fused(self) -> tuple:
+        """The fused steps' generated functions, indexed by ``with_null``."""
+        return tuple(kernel.single for kernel in self.fused_kernels)
+
+    @cached_property
+    def loop(self):
+        """The iterations of :meth:`iterate` as one generated function, the fused step pasted
+        in (no call per iteration): ``loop(*raw, *target, lam, gain, tol, max_iter, it)`` gives
+        (code, it, lam, |e|, *q). Code 0: converged; 3: max_iter reached; 1: this iteration at
+        q needs the general step; 2: the same at the projection of ``raw``."""
+        n, flags = self.n, bool(self.flags)
+        q, c, p = ([f"{name}{j}" for j in range(n)] for name in "qcp")
+        current = [*q, "err", "blk", *c, *p]
+        trial = [f"o_{v}" for v in current] + (["o_near"] if flags else [])
+        arguments = [f"T{k}" for k in range(len(self.target_entries))]
+
+        def state(code, it="it", error="err", joints=q) -> str:
+            return f"({code}, {it}, lam, {error}, {', '.join(joints)})"
+
+        def evaluate(with_null: bool, raw, fail, indent) -> list[str]:
+            kernel = self.fused_kernels[with_null]
+            pasted = kernel.inline([*raw, *arguments, "lam2", "gain"], trial, indent + "    ")
+            lines = [f"{indent}try:", *pasted, f"{indent}except (ZeroDivisionError, ValueError):",
+                     f"{indent}    return {fail}"]
+            if flags:  # a rotation error near a half turn: numpy's eigenvector
+                lines += [f"{indent}if o_near:", f"{indent}    return {fail}"]
+            return lines
+
+        def accept(indent) -> list[str]:
+            return [f"{indent}{v} = o_{v}" for v in current]
+
+        def attempt(with_null: bool, raw) -> list[str]:
+            return [*evaluate(with_null, raw, state(1), "            "),
+                    "            if o_err < err:", *accept("                "),
+                    "                lam = lam_next", "                it += 1",
+                    "                continue"]
+
+        until = repr(NULL_SPACE_UNTIL)
+        raw = [f"u{j}" for j in range(n)]
+        lines = [f"def loop({', '.join([*raw, *arguments])}, lam, gain, tol, max_iter, it):",
+                 "    lam2 = lam * lam",
+                 *evaluate(True, raw, state(2, error="0.0", joints=raw), "    "), *accept("    "),
+                 "    while it < max_iter:",
+                 "        if err < tol:", f"            return {state(0)}",
+                 "        if blk:", f"            return {state(1)}",
+                 "        lam_next = max(lam / 3, 1e-6)", "        lam2 = lam_next * lam_next",
+                 f"        if err > {until}:", *attempt(True, c), *attempt(True, p),
+                 "        else:", *attempt(False, p),
+                 "        lam = min(lam * 3, 1e3)", "        lam2 = lam * lam", "        it += 1",
+                 f"        if err > {until}:", *evaluate(True, q, state(1), "            "),
+                 "        else:", *evaluate(False, q, state(1), "            "),
+                 *accept("        "),
+                 f"    return {state(3)}"]
+        scope = dict(MATH_NAMES)
+        exec(compile("\n".join(lines), f"<robotlab solve_ik loop of {self.arm.name}>", "exec"),
+             scope)
+        return scope["loop"]
 
     # --- the general step, compiled when first needed ------------------------------------------
     @cached_property
@@ -256,7 +316,7 @@ class _Step:
         (as the fused step's projection)."""
         out = []
         for value, wraps, (low, high) in zip(q, self.wraps, self.bounds, strict=True):
-            if wraps:
+            if wraps and not -math.pi < value <= math.pi:
                 value = math.pi - (math.pi - value) % TAU
             out.append(min(max(value, low), high))
         return out
@@ -321,31 +381,35 @@ class _Step:
                 max_iter: int) -> tuple[list[float], int, float, bool]:
         """Damped least squares from q towards the target (its entries ``target_values`` in
         the order of :attr:`target_entries`; the 4x4 ``target`` for a pose task): the joints,
-        the iterations taken, the final error and whether it fell below ``tol``."""
-        n, state = self.n, self.state
-        lam = damping
-        out = state(q, target_values, target, lam * lam, null_gain, True)
-        for iteration in range(max_iter):
-            error = out[n]
+        the iterations taken, the final error and whether it fell below ``tol``. The
+        generated :attr:`loop` runs the iterations; one it hands back takes the general
+        step here."""
+        n, loop = self.n, self.loop
+        raw, lam, iteration = q, damping, 0
+        while True:
+            code, iteration, lam, error, *q = loop(*raw, *target_values, lam, null_gain, tol,
+                                                   max_iter, iteration)
+            if code == 0:
+                return q, iteration, error, True
+            if code == 3:
+                return q, max_iter, error, False
+            out = self.general_state(self.project(raw) if code == 2 else q, target_values,
+                                     target)
+            q, error = out[:n], out[n]
+            if iteration >= max_iter:
+                return q, max_iter, error, False
             if error < tol:
-                return out[:n], iteration, error, True
-            if out[n + 1]:  # a joint blocked at a limit, a failed solve, a changed damping
-                candidates = self.candidates(out, target_values, target, lam, null_gain)
-            elif error > NULL_SPACE_UNTIL:
-                candidates = out[n + 2:2 * n + 2], out[2 * n + 2:3 * n + 2]
-            else:
-                candidates = (out[2 * n + 2:3 * n + 2],)
+                return q, iteration, error, True
             lam_next = max(lam / 3, 1e-6)
-            for raw in candidates:
-                trial = state(raw, target_values, target, lam_next * lam_next, null_gain,
-                              error > NULL_SPACE_UNTIL)
+            for candidate in self.candidates(out, target_values, target, lam, null_gain):
+                trial = self.state(candidate, target_values, target, lam_next * lam_next,
+                                   null_gain, error > NULL_SPACE_UNTIL)
                 if trial[n] < error:
-                    out, lam = trial, lam_next
+                    raw, lam = trial[:n], lam_next
                     break
             else:  # the step at q again, with more damping
-                lam = min(lam * 3, 1e3)
-                out = [*out[:n + 1], 1, *out[n + 2:]]
-        return out[:n], max_iter, out[n], False
+                raw, lam = q, min(lam * 3, 1e3)
+            iteration += 1
 
 
 TAU = 2 * math.pi
