@@ -102,6 +102,13 @@ class Peer:
     def available(self) -> bool:
         return self.robot is not None
 
+    def from_table(self, arm):
+        """The same arm as an RTB robot, built from robotlab's modified DH table (revolute
+        joints, no tool): RTB's own PUMA model uses standard DH, other frames."""
+        links = [self.rtb.RevoluteMDH(alpha=float(j.alpha), a=float(j.a), d=float(j.d),
+                                      offset=float(j.theta)) for j in arm.dh.joints]
+        return self.rtb.DHRobot(links, name=arm.name)
+
 
 def full_arm_poses(arm, count: int = 200, seed: int = 0):
     """Random reachable tool poses: FK of random joint values (d4 within its stroke)."""
@@ -134,30 +141,64 @@ def per_pose(solve, poses, loops: int = 5) -> tuple[float, list]:
 
 def whole_arm_rows(arm, peer: Peer, poses) -> list[dict]:
     """Issue 17's table: one call per reachable pose, as a lecturer's script or a widget makes
-    them; success by FK of the answer (within the joint limits), not by the solver's flag."""
+    them; success by FK of the answer (within the joint limits), not by the solver's flag. RTB's
+    ``ETS.ik_LM`` solves the same poses from the same start; its median is each row's RTB
+    column and the target of ``solve_ik``."""
     start = [0.1, 0.5, 0.3, 2.5, 0.0]
     targets = [(float(T[0, 3]), float(T[1, 3]), float(rl.ik.planar_angle(T))) for T in poses]
-    solvers = {
-        "ik_tool_auto (closed form)": (lambda p: arm.ik_tool_auto(*p), targets, 10e-6),
-        "solve_ik (damped least squares)":
-            (lambda p: rl.solve_ik(arm, p, q0=start, task="planar").q, targets, None),
-    }
+    rtb = None
     if peer.available():
         ets = peer.robot.ets()
-        solvers["RTB ETS.ik_LM (compiled), restarts"] = (
-            lambda pose: ets.ik_LM(pose, q0=start, mask=[1, 1, 0, 0, 0, 1], slimit=100,
-                                   tol=1e-20)[0],
-            list(poses), None)
+        rtb, answers = per_pose(lambda pose: ets.ik_LM(pose, q0=start, mask=[1, 1, 0, 0, 0, 1],
+                                                       slimit=100, tol=1e-20)[0], list(poses))
+        rtb_ok = np.mean([reaches(arm, q, T) for q, T in zip(answers, poses, strict=True)])
+    solvers = {
+        "ik_tool_auto (closed form)": (lambda p: arm.ik_tool_auto(*p), 10e-6),
+        "solve_ik (damped least squares)":
+            (lambda p: rl.solve_ik(arm, p, q0=start, task="planar").q, rtb),
+    }
     rows = []
-    for name, (solve, inputs, target) in solvers.items():
-        seconds, answers = per_pose(solve, inputs)
+    for name, (solve, target) in solvers.items():
+        seconds, answers = per_pose(solve, targets)
         ok = np.mean([reaches(arm, q, T) for q, T in zip(answers, poses, strict=True)])
         rows.append({"case": f"{name}, one pose", "seconds": seconds, "numpy_loop_seconds": None,
-                     "rtb_seconds": None, "target_seconds": target,
+                     "rtb_seconds": rtb, "target_seconds": target,
                      "met": None if target is None else bool(seconds <= target),
                      "note": f"median of {len(poses)} random reachable poses, one call each; "
-                             f"reaches the pose (FK, within limits): {ok:.1%}"})
+                             f"reaches the pose (FK, within limits): {ok:.1%}"
+                             + (f"; RTB ETS.ik_LM (compiled, restarts) {rtb_ok:.1%}"
+                                if rtb else "")})
+    if rtb:  # the issue's third row: the peer on its own
+        rows.append({"case": "RTB ETS.ik_LM (compiled), restarts, one pose", "seconds": rtb,
+                     "numpy_loop_seconds": None, "rtb_seconds": None, "target_seconds": None,
+                     "met": None, "note": f"the same poses and start: reaches {rtb_ok:.1%}"})
     return rows
+
+
+def puma_row(peer: Peer) -> dict:
+    """solve_ik on PUMA 560 full poses, started 0.3 rad off the pose's own joints; RTB's
+    ``ETS.ik_LM`` on the same arm (Craig's table), poses and starts."""
+    puma = rl.puma560()
+    rng = np.random.default_rng(2)
+    true = rng.uniform(-2.5, 2.5, size=(50, 6))
+    starts = true + rng.uniform(-0.3, 0.3, size=true.shape)
+    poses = puma.fk(true)
+    seconds, answers = per_pose(lambda k: rl.solve_ik(puma, poses[k], q0=starts[k]).q,
+                                range(len(true)), loops=3)
+    ok = np.mean([reaches(puma, qk, T, 1e-8) for qk, T in zip(answers, poses, strict=True)])
+    rtb, note = None, ""
+    if peer.available():
+        ets = peer.from_table(puma).ets()
+        np.testing.assert_allclose(ets.eval(true[0]), poses[0], atol=1e-12)  # the same arm
+        rtb, found = per_pose(lambda k: ets.ik_LM(poses[k], q0=starts[k], slimit=100,
+                                                  tol=1e-20)[0], range(len(true)), loops=3)
+        rtb_ok = np.mean([reaches(puma, qk, T, 1e-8) for qk, T in zip(found, poses,
+                                                                      strict=True)])
+        note = f"; RTB ETS.ik_LM {rtb_ok:.0%}"
+    return {"case": "solve_ik, PUMA 560 full pose, one pose", "seconds": seconds,
+            "numpy_loop_seconds": None, "rtb_seconds": rtb, "target_seconds": 200e-6,
+            "met": bool(seconds <= 200e-6),
+            "note": f"50 random poses, started 0.3 rad off: reaches {ok:.0%}{note}"}
 
 
 def rows_for(repeat: int, notebooks: bool, browser: bool = False) -> list[dict]:
@@ -206,18 +247,7 @@ def rows_for(repeat: int, notebooks: bool, browser: bool = False) -> list[dict]:
         note=f"policy, then d4 searched where it misses: reaches {ok:.1%} of 2001 random "
              "reachable poses")
     rows.extend(whole_arm_rows(arm, peer, poses))
-    puma = rl.puma560()
-    rng = np.random.default_rng(2)
-    true = rng.uniform(-2.5, 2.5, size=(50, 6))
-    starts = true + rng.uniform(-0.3, 0.3, size=true.shape)
-    seconds, answers = per_pose(lambda k: rl.solve_ik(puma, puma.fk(true[k]), q0=starts[k]).q,
-                                range(len(true)), loops=3)
-    ok = np.mean([reaches(puma, qk, puma.fk(tk), 1e-8) for qk, tk in zip(answers, true,
-                                                                          strict=True)])
-    rows.append({"case": "solve_ik, PUMA 560 full pose, one pose", "seconds": seconds,
-                 "numpy_loop_seconds": None, "rtb_seconds": None, "target_seconds": 200e-6,
-                 "met": bool(seconds <= 200e-6),
-                 "note": f"50 random poses, started 0.3 rad off: reaches {ok:.0%}"})
+    rows.append(puma_row(peer))
     sym_n = max(1, min(repeat, 5))
     add("fk_symbolic(), cold cache", cold("fk_symbolic"), target=1.0, n=sym_n)
     add("jacobian_symbolic(), cold cache", cold("jacobian_symbolic"), n=sym_n)
@@ -325,6 +355,9 @@ def main(argv: list[str] | None = None) -> list[dict]:
     parser.add_argument("--no-browser", action="store_true",
                         help="skip the slider round trip in JupyterLab (needs Chromium)")
     args = parser.parse_args(argv)
+    if not Peer().available():
+        print("Robotics Toolbox is not installed: its column stays empty (.venv/bin/pip install "
+              "-r benchmarks/requirements.txt)", file=sys.stderr)
     rows = rows_for(args.repeat, notebooks=not args.no_notebooks, browser=not args.no_browser)
     print(format_table(rows))
     args.json.parent.mkdir(parents=True, exist_ok=True)
