@@ -2,7 +2,10 @@
 
 :func:`solve_ik` needs no closed form: it iterates on the task error with the arm's Jacobian,
 keeps the joints within their limits and uses the spare degrees of freedom for a secondary
-objective. :func:`track_path` runs it along a path, each target warm-started from the last.
+objective. Its iterations are code generated from the arm's symbolic chain (compiled on the
+first call for an arm and task: about 0.3 s for the report's arm), so one target costs about
+as much as Robotics Toolbox's compiled solver. :func:`track_path` runs it along a path, each
+target warm-started from the last.
 
 >>> from robotlab import report_arm
 >>> result = solve_ik(report_arm(), (5, 3, 0.4), task="planar")
@@ -108,15 +111,16 @@ def solve_ik(arm, target, q0=None, *, task: str = "pose", damping: float = 1e-2,
 class _Step:
     """solve_ik's iteration for one arm and task, compiled from the arm's symbolic chain.
 
-    The common iteration is one generated function, :attr:`fused`: from joint values it gives
-    the projected joints q (limits, wrapping), the task error e and its norm, the Jacobian's
-    task rows, the damped step at q and the null-space part of the limits' gradient, with
-    common subexpressions shared and the m x m solves as unrolled Cholesky factorizations
-    (m task rows). The loop runs on Python floats: no array per iteration. Where that step
-    does not apply (a joint at a limit that the step pushes further, a solve that is not
-    positive definite in floating point, a rotation error near a half turn), the general step
-    takes over: :attr:`evaluate` (e and J), :attr:`damped` and :attr:`null` (the solves for any
-    J), numpy as the last resort.
+    The step is one generated function (:attr:`fused`): from joint values it gives the
+    projected joints q (limits, wrapping), the task error's norm, the damped step and the
+    null-space part of the limits' gradient as the next candidates, and whether a joint at a
+    limit blocks the step, all from the symbolic FK and Jacobian with common subexpressions
+    shared and the m x m solves (m task rows) as unrolled LDL^T factorizations. The
+    iterations themselves are generated too (:attr:`loop`, the step pasted in): they run on
+    Python floats, no call and no array per iteration. Where that step does not apply (a
+    joint blocked at a limit, a zero pivot, a rotation error near a half turn) an iteration
+    takes the general step, as the numpy loop did: :attr:`evaluate` (e and J),
+    :attr:`damped` and :attr:`null` (the solves for any J), numpy as the last resort.
     """
 
     def __init__(self, arm, task: str):
