@@ -543,35 +543,33 @@ def ik_tool_auto(arm, x, y, psi, fixed=None, branch: int = 1, *,
                                                        one)
     columns = [theta1, theta2, theta3, *fixed, last]
     bad = _outside(r3, closed)
-    if search and _any(bad):
-        columns, r3 = _searched(closed, pose, float(branch), bad, columns, r3, one)
-        bad = _outside(r3, closed)
+    if one:
+        if search and bad:
+            *columns, _, _, r3 = _evaluate(closed.search, [*pose, columns[3], float(branch)],
+                                           True)
+            bad = _outside(r3, closed)
+        result = np.array(columns)
+    else:
+        result = _result(columns, one)
+        if search and bad.any():
+            r3 = _searched(closed, pose, float(branch), bad, result, r3)
+            bad = _outside(r3, closed)
     if _any(bad):
         raise _out_of_reach(closed, r3, searched=search)
-    if one and (not check_limits or _within(closed.limits, columns)):
-        return np.array(columns)
-    result = _result(columns, one)
-    if check_limits:
+    if check_limits and not (one and _within(closed.limits, columns)):
         require_within_limits(arm, result, 0, "the closed form's answer (try solve_ik)")
     return result
 
 
-def _searched(closed: _Closed, pose, branch: float, bad, columns, r3, one: bool):
-    """The columns (theta1..3, d, theta_n) and frame 3's distance r3 from the base where
-    ``bad`` replaced by the search over the stroke (evaluated for those poses only)."""
-    wanted = columns[3]
-    if one:
-        theta1, theta2, theta3, d, last, _, _, r3 = _evaluate(closed.search,
-                                                              [*pose, wanted, branch], True)
-        return [theta1, theta2, theta3, d, last], r3
-    inputs = [np.broadcast_to(v, bad.shape)[bad] for v in (*pose, wanted)]
-    outputs = _evaluate(closed.search, [*inputs, branch], False)
-    merged = []
-    for old, new in zip([*columns, r3], [*outputs[:5], outputs[7]], strict=True):
-        column = np.array(np.broadcast_to(old, bad.shape), dtype=float)
-        column[bad] = new
-        merged.append(column)
-    return merged[:5], merged[5]
+def _searched(closed: _Closed, pose, branch: float, bad, result, r3) -> np.ndarray:
+    """The search over the stroke for the poses ``bad`` of a batch (those only): their joints
+    written into ``result`` (..., 5); frame 3's distance from the base, those replaced."""
+    inputs = [np.broadcast_to(v, bad.shape)[bad] for v in (*pose, result[..., 3])]
+    *joints, _, _, found = _evaluate(closed.search, [*inputs, branch], False)
+    result[bad] = np.stack(joints, axis=-1)
+    r3 = np.array(r3, dtype=float)
+    r3[bad] = found
+    return r3
 
 
 def _out_of_reach(closed: _Closed, r3, searched: bool) -> UnreachableError:
