@@ -99,7 +99,7 @@ class Kernel:
         _check_known(set().union(*(e.free_symbols for e in entries)), known)
         shared, reduced = sp.cse([*expressions, *entries], symbols=sp.numbered_symbols("_t"))
         program = _in_order(shared, list(zip(defined, reduced, strict=False)), set(inputs))
-        reduced = reduced[len(defined):]
+        program, reduced = _without_aliases(program, reduced[len(defined):])
         self.single = _compile(_source(inputs, program, reduced, MathPrinter()),
                                 MATH_NAMES)
         self._program = inputs, program, reduced
@@ -294,6 +294,19 @@ def _in_order(shared, steps, known) -> list:
     if pending:
         raise AssertionError(f"cannot order the kernel's subexpressions: {pending[:3]}")
     return program
+
+
+def _without_aliases(program, outputs):
+    """The program without its assignments of one symbol to another (a step that is only a
+    shared subexpression): later uses read the original."""
+    alias, kept = {}, []
+    for symbol, expression in program:
+        expression = expression.xreplace(alias)
+        if expression.is_Symbol:
+            alias[symbol] = expression
+        else:
+            kept.append((symbol, expression))
+    return kept, [e.xreplace(alias) for e in outputs]
 
 
 def _check_known(symbols, known) -> None:
