@@ -103,8 +103,11 @@ def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
 
     By the law of cosines in its numerically stable half-angle form,
     tan(theta2 / 2) = sqrt(((L1 + L2)^2 - r^2) / (r^2 - (L1 - L2)^2)), the sign of theta2
-    being ``branch``; then theta1 = atan2(y, x) - atan2(L2 sin theta2, L1 + L2 cos theta2).
-    (The textbook theta2 = atan2(+-sqrt(1 - k^2), k) loses all accuracy near the folded
+    being ``branch``; then theta1 = atan2(y, x) - atan2(L2 sin theta2, L1 + L2 cos theta2),
+    with sin and cos of theta2 from the same half angle: with a = (L1 + L2)^2 - r^2 and
+    b = r^2 - (L1 - L2)^2, atan2(2 L2 sqrt(a b), (L1 + L2) b + (L1 - L2) a) (the common
+    factor 1 / (a + b) dropped; for L1 = L2 it is exactly theta2 / 2). (The textbook
+    theta2 = atan2(+-sqrt(1 - k^2), k) loses all accuracy near the folded
     boundary, where k is within rounding of -1.) At the outer and inner boundaries both
     branches coincide (folded: theta2 = +pi for both); at the origin (reachable only when
     L1 = L2) theta1 is arbitrary and 0 is returned. Real only inside the annulus
@@ -119,9 +122,10 @@ def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
     r = Hypot(x, y)
     to_outer = Largest((outer - r) * (outer + r), 0)
     to_inner = Largest((r - inner) * (r + inner), 0)
-    theta2 = Wrap(branch * 2 * sp.atan2(sp.sqrt(to_outer), sp.sqrt(to_inner)))
-    theta1 = Where(sp.Eq(x, 0) & sp.Eq(y, 0), 0,
-                   sp.atan2(y, x) - sp.atan2(L2 * sp.sin(theta2), L1 + L2 * sp.cos(theta2)))
+    half_sin, half_cos = sp.sqrt(to_outer), sp.sqrt(to_inner)  # (times sqrt(a + b))
+    theta2 = Wrap(branch * 2 * sp.atan2(half_sin, half_cos))
+    elbow = sp.atan2(branch * 2 * L2 * half_sin * half_cos, outer * to_inner + (L1 - L2) * to_outer)
+    theta1 = Where(sp.Eq(x, 0) & sp.Eq(y, 0), 0, sp.atan2(y, x) - elbow)
     return Wrap(theta1), theta2, r
 
 
