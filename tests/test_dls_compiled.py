@@ -3,11 +3,13 @@ describes; every answer checked by forward kinematics."""
 
 import numpy as np
 import pytest
+import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import robotlab as rl
 from robotlab import dls
+from robotlab.codegen import Kernel, Wrap, wrap_batch
 from robotlab.poses import planar_error, planar_target, pose_error, wrap
 
 
@@ -168,3 +170,15 @@ def test_one_plain_target_and_an_array_give_the_same_answer():
     assert plain.iterations == array.iterations == pose.iterations
     np.testing.assert_allclose(plain.q, array.q, atol=1e-12)
     np.testing.assert_allclose(plain.q, pose.q, atol=1e-12)
+
+
+@given(st.lists(st.floats(-1e6, 1e6, allow_nan=False), min_size=1, max_size=50))
+def test_the_batch_wrap_is_numpy_s_mod_and_the_one_input_wrap(angles):
+    """codegen's Wrap: fmod made non-negative over a batch, Python's % for one input, both
+    pi - ((pi - a) mod 2 pi) to the last digit."""
+    a = np.array(angles)
+    np.testing.assert_array_equal(wrap_batch(a), np.pi - np.mod(np.pi - a, 2 * np.pi))
+    x = sp.Symbol("x")
+    kernel = Kernel([sp.Matrix([[Wrap(x)]])], [x])
+    np.testing.assert_array_equal([kernel.single(v)[0] for v in angles], wrap_batch(a))
+    np.testing.assert_array_equal(kernel(a[:, None])[:, 0, 0, 0], wrap_batch(a))
