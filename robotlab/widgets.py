@@ -11,7 +11,8 @@ picture, and the summary is what nbval compares.
 readout, the display data, ``fit`` and ``scale``); each widget adds what makes it different:
 its drawing (``draw``), its readout and its summary. Every widget takes ``fit="arm"`` to zoom
 to the drawn arm instead of showing the whole workspace, and ``scale`` to draw everything
-(picture, fonts, lines) larger, e.g. ``scale=1.6`` for a projector.
+(picture, fonts, lines, the sliders and the readout) larger, e.g. ``scale=1.6`` for a
+projector.
 
 >>> from robotlab import report_arm
 >>> view = teach(report_arm())
@@ -30,12 +31,13 @@ import ipywidgets as widgets
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.patches import FancyArrowPatch
 from PIL import Image
 
 from . import plotting
 from .arm import SerialArm
 from .errors import UnreachableError
-from .ik import planar_angle, solve_ik, wrap
+from .ik import elbow_name, planar_angle, solve_ik, wrap
 from .validation import fixed_vector, joint_array
 
 DPI = 80
@@ -100,6 +102,7 @@ class Explorer:
         self.arm, self.fit = arm, plotting.check_fit(fit)
         if not (np.isfinite(scale) and scale > 0):
             raise ValueError(f"scale must be a positive number (1 = the usual size); got {scale}")
+        self.scale = float(scale)
         self.view = FigureView(figsize, ncols, width_ratios, scale)
         self.ax = self.view.axes[0]
         self.readout = widgets.HTML()
@@ -112,7 +115,7 @@ class Explorer:
             plotting.set_limits(self.ax, extent)
         for control in controls:
             control.observe(self._changed, names="value")
-        self.widget = widget
+        self.widget = widget if self.scale == 1 else _projected(widget, self.scale)
         self.update()
 
     def _beside(self, controls) -> widgets.Widget:
@@ -164,6 +167,19 @@ class Explorer:
         bundle["text/plain"] = self.summary()
         bundle["image/png"] = base64.b64encode(self.view.png).decode("ascii")
         return bundle
+
+
+def _projected(widget: widgets.Widget, scale: float) -> widgets.Widget:
+    """``widget`` with its controls' text and sizes ``scale`` times the usual (ipywidgets'
+    CSS variables, set for this widget only), for a projector."""
+    name = f"robotlab-scale-{round(scale * 100)}"
+    sizes = {"font-size": 13, "inline-height": 28, "inline-width": 300,
+             "inline-width-short": 148, "inline-label-width": 80, "slider-handle-size": 16}
+    rules = "".join(f"--jp-widgets-{k}: {v * scale:.0f}px; " for k, v in sizes.items())
+    css = widgets.HTML(f"<style>.{name} {{ {rules}}} .{name} .widget-html-content "
+                       f"{{ font-size: {100 * scale:.0f}%; }}</style>")
+    widget.add_class(name)
+    return widgets.VBox([css, widget])
 
 
 def _slider(name: str, unit: str, value: float, low: float, high: float, step: float,
@@ -275,7 +291,8 @@ class Teach(Explorer):
 
 
 class IKExplorer(Explorer):
-    """Slide a target (x, y, phi) for frame 3; both closed-form branches are drawn. Arms
+    """Slide a target (x, y, phi) for frame 3; both closed-form branches are drawn (elbow down
+    solid, elbow up dashed over it, named in a legend below the picture). Arms
     without a planar RRR start get one numerical (DLS) solution for the tool instead."""
 
     def __init__(self, arm: SerialArm, target=(8.0, 8.0, 0.0), rest=None, *,
@@ -292,9 +309,15 @@ class IKExplorer(Explorer):
         extent = _arm_extent(arm)
         super().__init__(arm, fit=fit, scale=scale)
         q0 = np.zeros(arm.n)
-        colors = ["C0", "C1"] if self.closed_form else ["C0"]
-        self.drawings = [plotting.ArmDrawing(arm, q0, self.ax, color=c, label=f"branch {b:+d}")
-                         for c, b in zip(colors, (1, -1), strict=False)]
+        colors = [plotting.PALETTE[1], plotting.PALETTE[0]] if self.closed_form else ["C0"]
+        names = [f"branch {b:+d} ({elbow_name(b)})" if self.closed_form else "DLS solution"
+                 for b in (1, -1)]
+        self.drawings = [plotting.ArmDrawing(arm, q0, self.ax, color=c, label=name)
+                         for c, name in zip(colors, names, strict=False)]
+        if self.closed_form:  # branch -1 dashed over branch +1: both readable where they meet
+            self.drawings[1].links.set_linestyle((0, (4, 2)))
+            self.view.figure.legend(handles=[d.links for d in self.drawings], fontsize=8,
+                                    loc="outside lower center", ncols=2)
         (self.marker,) = self.ax.plot([], [], "*", ms=16, color="k", zorder=5)
         self.ax.set_title(f"IK: {arm.name}")
         self.view.moving([a for d in self.drawings for a in d.artists()] + [self.marker])
@@ -377,16 +400,17 @@ class StaticsExplorer(Explorer):
         ax_bar = self.view.axes[1]
         self.drawing = plotting.ArmDrawing(arm, self.q, self.ax)
         self.ax.set_title("arm and tool force")
-        (self.arrow,) = self.ax.plot([], [], "-", color="C3", lw=2.5, zorder=6)
-        (self.arrow_head,) = self.ax.plot([], [], ">", color="C3", ms=7, zorder=6)
-        self.arrow_scale = 0.25 * extent  # the length of the largest force the sliders allow
+        self.arrow = self.ax.add_patch(FancyArrowPatch(
+            (0, 0), (0, 0), arrowstyle="-|>", mutation_scale=22, lw=3.5,
+            color=plotting.PALETTE[1], zorder=6, label="tool force"))
+        self.arrow_scale = 0.4 * extent  # the length of the largest force the sliders allow
         labels = [f"l{i + 1}" for i in range(arm.n)]
         self.bars = ax_bar.bar(labels, np.zeros(arm.n), color="C0")
         ax_bar.axhline(0, color="k", lw=0.8)
         ax_bar.set_ylabel("drive load [N·m] (slides: [N])")
         ax_bar.set_title("joint loads")
         ax_bar.grid(True, axis="y", alpha=plotting.GRID_ALPHA)
-        self.view.moving([*self.drawing.artists(), self.arrow, self.arrow_head, *self.bars])
+        self.view.moving([*self.drawing.artists(), self.arrow, *self.bars])
         self.force_limit = _slider_limit(20.0, force)
         self.sliders = [_slider(f"f{axis}", "N", v, -self.force_limit, self.force_limit, 0.5)
                         for v, axis in zip(force, "xyz", strict=True)]
@@ -402,10 +426,9 @@ class StaticsExplorer(Explorer):
         self.loads = self.arm.joint_loads(self.q, force, frame=self.frame.value)
         T = self.arm.fk(self.q)  # noqa: N806
         base_force = force if self.frame.value == "base" else T[:3, :3] @ force
-        tip = T[:2, 3] + self.arrow_scale * base_force[:2] / self.force_limit
-        self.arrow.set_data([T[0, 3], tip[0]], [T[1, 3], tip[1]])
-        self.arrow_head.set_data([tip[0]], [tip[1]])
-        self.arrow_head.set_marker((3, 0, np.degrees(np.arctan2(*base_force[1::-1])) - 90))
+        self._arrow_ends = np.array([T[:2, 3], T[:2, 3] + self.arrow_scale * base_force[:2] /
+                                     self.force_limit])
+        self.arrow.set_positions(*self._arrow_ends)
         for bar, value in zip(self.bars, self.loads, strict=True):
             bar.set_height(value)
         needed = max(1.0, float(np.abs(self.loads).max()) * 1.15)
@@ -415,7 +438,7 @@ class StaticsExplorer(Explorer):
             self.view.invalidate()
 
     def focus(self) -> np.ndarray:
-        return np.vstack([self.drawing.points(), self.arrow.get_xydata()])
+        return np.vstack([self.drawing.points(), self._arrow_ends])
 
     def readout_html(self) -> str:
         return "<span class='joint-loads'>" + ", ".join(
