@@ -113,13 +113,14 @@ class SerialArm:
         return geometric_jacobian(axes, chain[-1], self.dh.kinds)
 
     # --- numeric -----------------------------------------------------------------------------
-    def _kernel(self, matrices, extra: Sequence[sp.Symbol] = ()) -> Kernel:
-        """A kernel of ``matrices`` in the joint variables, then the ``extra`` inputs."""
+    def _kernel(self, matrices, extra: Sequence[sp.Symbol] = (), steps=()) -> Kernel:
+        """A kernel of ``matrices`` in the joint variables, then the ``extra`` inputs (and
+        the ``steps`` of :class:`~robotlab.codegen.Kernel`)."""
         if self.parameters:
             names = ", ".join(sorted(map(str, self.parameters)))
             raise ValueError(f"{self.name} has symbolic parameters ({names}); numeric results "
                              f"need numbers: use arm.subs({names.split(', ')[0]}=...) first")
-        return Kernel(matrices, [*self.variables, *extra])
+        return Kernel(matrices, [*self.variables, *extra], steps)
 
     @cached_property
     def _fk_kernel(self) -> Kernel:

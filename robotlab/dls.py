@@ -152,7 +152,7 @@ class _Step:
         near-half-turn flag (pose task). dq = J^T (J J^T + lambda^2 I)^-1 e is the damped
         step, dq_null = (I - J^+ J) grad h the null-space part."""
         arm, m, n = self.arm, self.m, self.n
-        raw, lam2, gain = sp.symbols(f"u0:{n}"), sp.Symbol("lam2"), sp.Symbol("gain")
+        raw, lam2, gain = arm.variables, sp.Symbol("lam2"), sp.Symbol("gain")
         q = [sp.Dummy(f"q{j}") for j in range(n)]
         projected = []
         for value, wraps, (low, high) in zip(raw, self.wraps, self.bounds, strict=True):
@@ -199,8 +199,8 @@ class _Step:
         blocked = sum(Where(((q[j] >= high - 1e-12) & (dq[j] > 0))
                             | ((q[j] <= low + 1e-12) & (dq[j] < 0)), 1, 0)
                       for j, (low, high) in enumerate(self.bounds) if j in self.middle)
-        return Kernel([sp.Matrix([[*q, error, blocked, *first, *plain, *flags]])],
-                      [*raw, *self.target_symbols, lam2, gain], steps)
+        return arm._kernel([sp.Matrix([[*q, error, blocked, *first, *plain, *flags]])],
+                           [*self.target_symbols, lam2, gain], steps)
 
     @cached_property
     def fused_kernels(self) -> tuple[Kernel, Kernel]:

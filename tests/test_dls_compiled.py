@@ -182,3 +182,9 @@ def test_the_batch_wrap_is_numpy_s_mod_and_the_one_input_wrap(angles):
     kernel = Kernel([sp.Matrix([[Wrap(x)]])], [x])
     np.testing.assert_array_equal([kernel.single(v)[0] for v in angles], wrap_batch(a))
     np.testing.assert_array_equal(kernel(a[:, None])[:, 0, 0, 0], wrap_batch(a))
+
+
+def test_an_arm_with_symbolic_lengths_is_refused_by_name():
+    arm = rl.report_arm(L1=sp.Symbol("L1", positive=True))
+    with pytest.raises(ValueError, match=r"symbolic parameters \(L1\).*arm.subs"):
+        rl.solve_ik(arm, (5.0, 3.0, 0.4), task="planar")
