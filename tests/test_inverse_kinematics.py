@@ -190,9 +190,38 @@ def test_symbolic_closed_form_equals_numeric():
             assert theta1_value == pytest.approx(q[0], abs=1e-12)
 
 
+@pytest.mark.parametrize("length2", [8.0, 4.0])
+def test_the_plus_half_angle_root_of_theta1_is_elbow_up(length2):
+    """Chapter 04's pairing: theta1 = 2 atan((Y0 + sqrt(X0^2 + Y0^2 - c^2)) / (X0 + c)) is the
+    elbow-up (branch -1) theta1, the - root the elbow-down one, anywhere inside the reach."""
+    arm = rl.report_arm(L2=length2)
+    inner, outer = abs(8 - length2), 8 + length2
+    rng = np.random.default_rng(7)
+    radius = np.sqrt(rng.uniform((inner + 1e-3)**2, (outer - 1e-3)**2, 500))
+    angle = rng.uniform(-np.pi, np.pi, 500)
+    x, y = radius * np.cos(angle), radius * np.sin(angle)
+    c = (radius**2 + 64 - length2**2) / 16
+    for sign, branch in ((1, -1), (-1, 1)):
+        half_angle = 2 * np.arctan((y + sign * np.sqrt(radius**2 - c**2)) / (x + c))
+        np.testing.assert_allclose(ik.wrap(half_angle - arm.ik_frame3(x, y, 0.0, branch)[..., 0]),
+                                   0, atol=1e-9)
+
+
 def test_self_collisions():
     assert rl.self_collisions(ARM, [0, np.pi / 2, 0, 5, 0]) == []
-    assert ("1-2", "5-tool") in rl.self_collisions(ARM, [0, 0, 0, 0, 0])
+    # At q = 0 every link lies on the X0 axis, as intervals of x (by hand from the DH table):
+    # link 1 [0, 8], link 2 [8, 16], the slide d4 of length 0, L4 back from 16 to 11, L5 from
+    # 11 to 7. L4 overlaps link 2 along [11, 16] (folded back at the zero-length slide, so a
+    # neighbour), L5 overlaps link 1 along [7, 8] and link 2 along [8, 11].
+    assert rl.self_collisions(ARM, [0, 0, 0, 0, 0]) == [("1-2", "5-tool"), ("2-3", "4-5"),
+                                                       ("2-3", "5-tool")]
+
+
+def test_a_neighbour_collides_only_when_folded_back_along_its_link():
+    arm = rl.planar_2r(8, 4)
+    assert rl.self_collisions(arm, [0.3, np.pi]) == [("1-2", "2-tool")]  # link 2 back on 1
+    for theta2 in (0.0, np.pi / 2, np.pi - 1e-3, -np.pi / 2):
+        assert rl.self_collisions(arm, [0.3, theta2]) == []
 
 
 def test_ik_tool_auto_reaches_every_reachable_pose_with_full_stroke():

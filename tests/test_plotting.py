@@ -1,5 +1,7 @@
 """Drawings: artists are made once and moved in place, to the right coordinates."""
 
+import itertools
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
@@ -204,12 +206,46 @@ def test_travel_panels_show_each_stop_with_the_path_so_far():
         assert len(_arrows(ax)) == k  # one arrow on each segment travelled
         low, high = np.array([ax.get_xlim(), ax.get_ylim()]).T
         assert np.all(tool >= low) and np.all(tool <= high)  # common limits hold the path
+    # the path in the player's and the animation's colours, and one legend for the symbols
+    scene = pl.TrajectoryScene(arm, t, Q, plt.figure().add_subplot())
+    assert panels[0].lines[1].get_color() == scene.trace.get_color()
+    assert panels[0].lines[0].get_linestyle() == "--"
+    (legend,) = fig.legends
+    names = [text.get_text() for text in legend.get_texts()]
+    assert {"revolute joint", "tool point", "frame x axis", "tool path travelled"} <= set(names)
 
 
 def test_limits_and_impulses_are_marked():
     ax = pl.plot_time(np.linspace(0, 1, 5), np.zeros(5), "v [deg/s]")
     pl.mark_limits(ax, 2.0, "v_max")
     assert sorted(line.get_ydata()[0] for line in ax.lines[1:]) == [-2.0, 2.0]
+    labels = [text.get_text() for text in ax.texts]
+    assert labels == ["v_max", "−v_max"] and ax.get_ylim()[1] > 2.0  # room above the limit
     pl.mark_impulses(ax, [0.0, 1.0], "infinite", up=[True, False])
     heads = [head for _, head in _arrows(ax)]
     assert [h[0] for h in heads] == [0.0, 1.0] and heads[0][1] > 0 > heads[1][1]
+
+
+def test_chain_vectors_run_from_origin_to_origin_and_sum_to_the_tool():
+    arm = rl.report_arm()
+    q = [0.35, 0.87, -0.7, 3.0, 1.05]
+    ax = pl.plot_chain_vectors(arm, q, ["L1", "L2", "d4", "L4", "L5"])
+    arrows = [(np.array(a.xyann), np.array(a.xy)) for a in ax.texts if hasattr(a, "xyann")]
+    origins = arm.frames(q)[1:, :2, 3]  # frames 0 and 1 share the base
+    for (start, end), (first, second) in zip(arrows[:-1], itertools.pairwise(origins),
+                                             strict=True):
+        np.testing.assert_allclose(start, first, atol=1e-12)
+        np.testing.assert_allclose(end, second, atol=1e-12)
+    np.testing.assert_allclose(arrows[-1][0], [0, 0], atol=1e-12)
+    np.testing.assert_allclose(arrows[-1][1], arm.fk(q)[:2, 3], atol=1e-12)
+    with pytest.raises(ValueError, match="one per vector, 5 at this posture; got 2"):
+        pl.plot_chain_vectors(arm, q, ["L1", "L2"])
+
+
+def test_impulses_reach_past_every_finite_value_drawn_and_say_infinite():
+    t = np.linspace(0, 1, 11)
+    ax = pl.plot_time(t, 21.6 * (1 - 2 * t), "a [deg/s²]")  # a cubic's finite jumps at the ends
+    pl.mark_impulses(ax, [0.0, 1.0], "infinite", up=[True, False])
+    (_, top), (_, bottom) = (head for _, head in _arrows(ax))
+    assert top > 1.4 * 21.6 and bottom < -1.4 * 21.6  # not read as "about 21"
+    assert [text.get_text() for text in ax.texts].count("∞") == 2

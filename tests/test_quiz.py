@@ -31,6 +31,20 @@ def test_every_chapter_asks_two_to_four_questions_each_with_an_answer_cell(chapt
         assert f'quiz.answer("{question_id}", None)' in twin
 
 
+@pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda c: c.number)
+def test_questions_are_numbered_in_reading_order(chapter):
+    ids = asked(chapter)
+    assert ids == [f"{chapter.number}.{k}" for k in range(1, len(ids) + 1)], ids
+
+
+@pytest.mark.parametrize("question", QUESTIONS.values(), ids=lambda q: q.id)
+def test_a_right_answers_explanation_does_not_repeat_right(question):
+    """The feedback starts with "Right." already: no "Right. Right: ..."."""
+    whys = [o.why for o in question.options if o.right] if isinstance(question, quiz.Choice) \
+        else [question.why]
+    assert not any(why.lower().startswith(("right", "correct")) for why in whys), whys
+
+
 @pytest.mark.parametrize("question", CHOICES, ids=lambda q: q.id)
 def test_a_choice_tells_right_from_wrong_and_says_why(question):
     for letter, option in zip(question.letters, question.options, strict=True):
@@ -65,3 +79,18 @@ def test_feedback_without_a_question_or_with_a_bad_definition_says_what_is_wrong
         quiz.ask("99.9")
     with pytest.raises(ValueError, match="exactly one option must be right"):
         quiz.Choice("x", "?", (quiz.Option("a", "no"), quiz.Option("b", "no")))
+
+
+def explanations(question) -> list[str]:
+    """What follows "Right. " or "Not quite. " in the feedback of ``question``."""
+    if isinstance(question, quiz.Choice):
+        return [option.why for option in question.options]
+    return [why for _, why in question.mistakes] + [question.why]
+
+
+@pytest.mark.parametrize("question", list(QUESTIONS.values()), ids=lambda q: q.id)
+def test_every_explanation_starts_a_sentence(question):
+    """The feedback reads "Not quite. That is ...", never "Not quite. that is ...": two
+    lower-case words cannot open it (a formula such as θ2 = 0 or dim null(J) may)."""
+    for why in explanations(question):
+        assert not re.match(r"[a-z]{2,} [a-z]+\b(?![(])", why), f"{question.id}: {why[:40]!r}"
