@@ -20,21 +20,58 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Sequence
+from functools import reduce
 
 import numpy as np
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pycode import PythonCodePrinter
+
+MATH_NAMES = {name: getattr(math, name) for name in dir(math) if not name.startswith("_")}
+
+
+class MathPrinter(PythonCodePrinter):
+    """Python's ``math`` code for the one-input evaluator, in the cheapest form CPython runs:
+    ``math``'s functions by their bare names (:data:`MATH_NAMES`, no attribute lookup), pi
+    and integers as floats (CPython specializes float-with-float arithmetic), squares as
+    products (x*x costs a third of x**2)."""
+
+    def _module_format(self, fqn, register=True):
+        return fqn.removeprefix("math.") if fqn.startswith("math.") else super()._module_format(
+            fqn, register)
+
+    def _print_Pi(self, expr) -> str:  # noqa: N802
+        return repr(math.pi)
+
+    def _print_Integer(self, expr) -> str:  # noqa: N802 - float arithmetic is specialized
+        return repr(float(expr))
+
+    def _print_Pow(self, expr, rational=False):  # noqa: N802 - sympy's printer protocol
+        if expr.exp == 2:
+            base = self.parenthesize(expr.base, PRECEDENCE["Pow"], strict=False)
+            return f"{base}*{base}"
+        return super()._print_Pow(expr, rational=rational)
+
+
+class BatchPrinter(NumPyPrinter):
+    """numpy code for a batch; a conjunction as nested ``logical_and`` (numpy's
+    ``logical_and.reduce`` of a tuple first stacks its operands into a new array)."""
+
+    def _print_And(self, expr) -> str:  # noqa: N802
+        return reduce(lambda a, b: f"numpy.logical_and({a}, {b})", map(self._print, expr.args))
 
 
 class Kernel:
     """Evaluate ``matrices`` (all of one shape) at joint values q.
 
     q of shape (n,) gives (K, r, c); q of shape (..., n) gives (..., K, r, c).
+    ``kernel.single(*q)`` is the generated function itself: the entries for one input, row
+    by row, as a list of floats (the fastest call, no array).
     """
 
     def __init__(self, matrices: Sequence[sp.Matrix], variables: Sequence[sp.Symbol],
-                 steps: Sequence[tuple[sp.Symbol, sp.Expr]] = ()):
+                 steps: Sequence[tuple] = ()):
         shapes = {m.shape for m in matrices}
         if len(shapes) != 1:
             raise ValueError(f"a kernel's matrices must share one shape, got {sorted(shapes)}")
@@ -44,37 +81,232 @@ class Kernel:
         inputs = sp.symbols(f"_q0:{self.n}") if self.n else ()
         rename = dict(zip(variables, inputs, strict=True))
         # Steps (symbol = expression, in order) keep each expression small: an algorithm in
-        # stages compiles without sympy ever building (or simplifying) the whole tree.
-        names = sp.numbered_symbols("_t")
-        known, program = set(inputs), []
-        for k, (symbol, expression) in enumerate(steps):
-            expression = expression.xreplace(rename)
-            _check_known(expression.free_symbols, known)
-            rename[symbol] = sp.Symbol(f"_s{k}")
-            shared, (reduced,) = sp.cse([expression], symbols=names)
-            program += [*shared, (rename[symbol], reduced)]
-            known |= {rename[symbol]}
+        # stages compiles without sympy ever building (or simplifying) the whole tree. Common
+        # subexpressions are shared across all steps and outputs.
+        known, defined, expressions = set(inputs), [], []
+        for symbol, expression in steps:
+            # A step defines one symbol, or several at once (a tuple).
+            group = isinstance(symbol, tuple)
+            symbols, values = (symbol, expression) if group else ((symbol,), (expression,))
+            values = [sp.sympify(e).xreplace(rename) for e in values]
+            _check_known(set().union(*(e.free_symbols for e in values)), known)
+            for s in symbols:
+                rename[s] = sp.Symbol(f"_s{len(known) - len(inputs)}")
+                known |= {rename[s]}
+                defined.append(rename[s])
+            expressions += values
         entries = [e.xreplace(rename) for m in matrices for e in m]
         _check_known(set().union(*(e.free_symbols for e in entries)), known)
-        shared, reduced = sp.cse(entries, symbols=names)
-        program += shared
-        self._single = _compile(_single_source(inputs, program, reduced, PythonCodePrinter()),
-                                {"math": math})
-        self._batch = _compile(_batch_source(inputs, program, reduced, self.shape,
-                                             NumPyPrinter()),
-                               {"numpy": np, "functools": functools})
+        shared, reduced = sp.cse([*expressions, *entries], symbols=sp.numbered_symbols("_t"))
+        program = _in_order(shared, list(zip(defined, reduced, strict=False)), set(inputs))
+        program, reduced = _without_aliases(program, reduced[len(defined):])
+        self.single = _compile(_source(inputs, program, reduced, MathPrinter()),
+                                MATH_NAMES)
+        self._program = inputs, program, reduced
 
-    def single(self, *q: float) -> list[float]:
-        """The entries for one input, row by row, as a list (the fastest call)."""
-        return self._single(*q)
+    @functools.cached_property
+    def _batch(self):
+        """The numpy evaluator, compiled on the first batch (many kernels only see one input)."""
+        inputs, program, reduced = self._program
+        return _compile(_source(inputs, program, reduced, BatchPrinter()),
+                        {"numpy": np, "functools": functools, "wrap_batch": wrap_batch})
+
+    def inline(self, inputs: Sequence[str], outputs: Sequence[str], indent: str) -> list[str]:
+        """The one-input evaluator as lines of Python to paste into generated code: the inputs
+        are the named variables, the entries are assigned to ``outputs`` (for an algorithm
+        whose loop is generated too, with no call per step)."""
+        names, program, reduced = self._program
+        rename = {s: sp.Symbol(v) for s, v in zip(names, inputs, strict=True)}
+        printer = MathPrinter()
+        lines = [f"{indent}{s} = {printer.doprint(e.xreplace(rename))}" for s, e in program]
+        return lines + [f"{indent}{v} = {printer.doprint(e.xreplace(rename))}"
+                        for v, e in zip(outputs, reduced, strict=True)]
+
+    def columns(self, *values) -> list:
+        """The entries for a batch given as one array (or number) per input, broadcasting
+        together: one array per entry, row by row (an entry that depends on numbers only may
+        stay a number). Inputs shared by the whole batch cost nothing per sample."""
+        return self._batch(*values)
 
     def __call__(self, q) -> np.ndarray:
         q = np.asarray(q, dtype=float)
         if q.ndim == 1:
-            return np.array(self._single(*q.tolist()), dtype=float).reshape(self.shape)
+            return np.array(self.single(*q.tolist()), dtype=float).reshape(self.shape)
         out = np.empty(q.shape[:-1] + self.shape)
-        self._batch(q, out)
+        flat = out.reshape(*q.shape[:-1], -1)
+        for k, value in enumerate(self._batch(*(q[..., i] for i in range(self.n)))):
+            flat[..., k] = value
         return out
+
+
+class Wrap(sp.Function):
+    """An angle wrapped to (-pi, pi], as pi - ((pi - a) mod 2 pi): no branch, so one formula
+    serves one target and a batch. Printed for Python's ``math`` and for numpy."""
+
+    @classmethod
+    def eval(cls, angle):
+        if angle.is_number:
+            return sp.pi - sp.Mod(sp.pi - angle, 2 * sp.pi)
+        return None
+
+    def _pythoncode(self, printer) -> str:
+        pi, tau = printer._print(sp.pi), printer._print(2 * sp.pi)
+        return f"({pi} - ({pi} - ({printer._print(self.args[0])})) % ({tau}))"
+
+    def _numpycode(self, printer) -> str:
+        return f"wrap_batch({printer._print(self.args[0])})"
+
+
+def wrap_batch(angle: np.ndarray) -> np.ndarray:
+    """:class:`Wrap` over a batch: pi - ((pi - a) mod 2 pi), the mod as C's fmod made
+    non-negative (the same numbers as numpy.mod, in two thirds of its time).
+
+    >>> wrap_batch(np.array([np.pi, -np.pi, 4.0])).round(6).tolist()
+    [3.141593, 3.141593, -2.283185]
+    """
+    rest = np.fmod(np.pi - angle, 2 * np.pi)
+    return np.pi - np.where(rest < 0, rest + 2 * np.pi, rest)
+
+
+class Where(sp.Function):
+    """``a`` where ``condition`` holds, else ``b``; left unevaluated (sympy's Piecewise
+    simplifies its conditions at every rebuild). Python's conditional expression for one
+    target, ``numpy.where`` for a batch."""
+
+    @classmethod
+    def eval(cls, condition, a, b):
+        return a if condition is sp.true else b if condition is sp.false else None
+
+    def _pythoncode(self, printer) -> str:
+        condition, a, b = (printer._print(v) for v in self.args)
+        return f"(({a}) if ({condition}) else ({b}))"
+
+    def _numpycode(self, printer) -> str:
+        condition, a, b = (printer._print(v) for v in self.args)
+        return f"numpy.where({condition}, {a}, {b})"
+
+
+class _Extreme(sp.Function):
+    """The largest or smallest argument, unevaluated (sympy's Max and Min search for zeros at
+    every rebuild): Python's max/min, numpy's maximum/minimum."""
+
+    evaluated, python, numpy = sp.Max, "max", "numpy.maximum"
+
+    @classmethod
+    def eval(cls, *args):
+        return cls.evaluated(*args) if all(a.is_number for a in args) else None
+
+    def _pythoncode(self, printer) -> str:
+        return f"{self.python}({', '.join(printer._print(v) for v in self.args)})"
+
+    def _numpycode(self, printer) -> str:
+        return reduce(lambda a, b: f"{self.numpy}({a}, {b})", map(printer._print, self.args))
+
+
+class Largest(_Extreme):
+    """The largest argument."""
+
+
+class Smallest(_Extreme):
+    """The smallest argument."""
+
+    evaluated, python, numpy = sp.Min, "min", "numpy.minimum"
+
+
+class Hypot(sp.Function):
+    """sqrt(x^2 + y^2) without overflow or lost digits: ``math.hypot`` / ``numpy.hypot``."""
+
+    @classmethod
+    def eval(cls, x, y):
+        return sp.sqrt(x**2 + y**2) if x.is_number and y.is_number else None
+
+    def _pythoncode(self, printer) -> str:
+        hypot = printer._module_format("math.hypot")
+        return f"{hypot}({', '.join(map(printer._print, self.args))})"
+
+    def _numpycode(self, printer) -> str:
+        return f"numpy.hypot({', '.join(map(printer._print, self.args))})"
+
+
+def clip(value, low, high):
+    """value limited to [low, high], unevaluated."""
+    return Smallest(Largest(value, low), high)
+
+
+def ldl_solve(A: sp.Matrix, b: Sequence[sp.Expr]) -> tuple[list, list[sp.Symbol]]:  # noqa: N803
+    """Steps (symbol = expression) solving A x = b for a symmetric m x m ``A`` by its
+    factorization A = L D L^T (L unit lower triangular, D diagonal, no pivoting), unrolled (no
+    loop, no array at run time); and the symbols of x. As LAPACK's LU, it stops only at an
+    exactly zero pivot: for one input, with ZeroDivisionError.
+
+    >>> a, b = sp.symbols("a b")
+    >>> steps, x = ldl_solve(sp.Matrix([[4, 2], [2, 5]]), [a, b])
+    >>> Kernel([sp.Matrix([x])], [a, b], steps).single(6.0, 7.0)
+    [1.0, 1.0]
+    """
+    m = A.shape[0]
+    steps: list[tuple[sp.Symbol, sp.Expr]] = []
+    L: dict[tuple[int, int], sp.Symbol] = {}  # noqa: N806
+    E: dict[tuple[int, int], sp.Symbol] = {}  # L_ij d_j  # noqa: N806
+    inverse = []
+    for j in range(m):
+        pivot = sp.Dummy(f"d{j}")
+        steps.append((pivot, A[j, j] - sum(E[j, k] * L[j, k] for k in range(j))))
+        inverse.append(sp.Dummy(f"inv{j}"))
+        steps.append((inverse[j], 1 / pivot))
+        for i in range(j + 1, m):
+            E[i, j], L[i, j] = sp.Dummy(f"E{i}{j}"), sp.Dummy(f"L{i}{j}")
+            steps += [(E[i, j], A[i, j] - sum(E[i, k] * L[j, k] for k in range(j))),
+                      (L[i, j], E[i, j] * inverse[j])]
+    z = []
+    for i in range(m):  # L z = b
+        z.append(sp.Dummy(f"z{i}"))
+        steps.append((z[i], b[i] - sum(L[i, k] * z[k] for k in range(i))))
+    x: list[sp.Symbol] = [None] * m
+    for i in reversed(range(m)):  # D L^T x = z
+        x[i] = sp.Dummy(f"x{i}")
+        steps.append((x[i], z[i] * inverse[i] - sum(L[k, i] * x[k] for k in range(i + 1, m))))
+    return steps, x
+
+
+def _in_order(shared, steps, known) -> list:
+    """The steps in their order, each shared subexpression placed as soon as what it uses is
+    defined (cse lists them in an order where each uses only those before it)."""
+    program, pending = [], [(s, e, e.free_symbols) for s, e in shared]
+
+    def place():
+        nonlocal pending
+        waiting = []
+        for s, e, uses in pending:
+            if uses <= known:
+                program.append((s, e))
+                known.add(s)
+            else:
+                waiting.append((s, e, uses))
+        pending = waiting
+
+    place()
+    for symbol, expression in steps:
+        place()
+        program.append((symbol, expression))
+        known.add(symbol)
+    place()
+    if pending:
+        raise AssertionError(f"cannot order the kernel's subexpressions: {pending[:3]}")
+    return program
+
+
+def _without_aliases(program, outputs):
+    """The program without its assignments of one symbol to another (a step that is only a
+    shared subexpression): later uses read the original."""
+    alias, kept = {}, []
+    for symbol, expression in program:
+        expression = expression.xreplace(alias)
+        if expression.is_Symbol:
+            alias[symbol] = expression
+        else:
+            kept.append((symbol, expression))
+    return kept, [e.xreplace(alias) for e in outputs]
 
 
 def _check_known(symbols, known) -> None:
@@ -83,22 +315,10 @@ def _check_known(symbols, known) -> None:
         raise ValueError(f"cannot compile: symbols {sorted(map(str, stray))} have no numeric value")
 
 
-def _single_source(inputs, shared, reduced, printer) -> str:
+def _source(inputs, shared, reduced, printer) -> str:
     lines = [f"def kernel({', '.join(map(str, inputs))}):"]
     lines += [f"    {s} = {printer.doprint(e)}" for s, e in shared]
     lines.append(f"    return [{', '.join(printer.doprint(e) for e in reduced)}]")
-    return "\n".join(lines)
-
-
-def _batch_source(inputs, shared, reduced, shape, printer) -> str:
-    _, rows, cols = shape
-    lines = ["def kernel(q, out):"]
-    lines += [f"    {s} = q[..., {i}]" for i, s in enumerate(inputs)]
-    lines += [f"    {s} = {printer.doprint(e)}" for s, e in shared]
-    for index, e in enumerate(reduced):
-        k, rest = divmod(index, rows * cols)
-        i, j = divmod(rest, cols)
-        lines.append(f"    out[..., {k}, {i}, {j}] = {printer.doprint(e)}")
     return "\n".join(lines)
 
 

@@ -29,12 +29,12 @@ from functools import cache, cached_property, reduce
 import numpy as np
 import sympy as sp
 
-from .codegen import Kernel
+from .codegen import Hypot, Kernel, Largest, Smallest, Where, Wrap, clip
 from .dls import IKResult, TrackedPath, solve_ik, track_path
 from .errors import UnreachableError
 from .exact import simplify_kinematic
 from .poses import planar_angle, planar_error, planar_target, pose_error, wrap
-from .validation import broadcast_numbers
+from .validation import broadcast_numbers, plain_floats, plain_row
 
 __all__ = [
     "IKResult", "ToolSolutions", "TrackedPath", "elbow_name", "frame3_branches_within_limits",
@@ -97,96 +97,17 @@ def planar_links(arm) -> tuple[float, float]:
 # --- the closed forms, in sympy ---------------------------------------------------------------
 
 
-class Wrap(sp.Function):
-    """An angle wrapped to (-pi, pi], as pi - ((pi - a) mod 2 pi): no branch, so one formula
-    serves one target and a batch. Printed for Python's ``math`` and for numpy."""
-
-    @classmethod
-    def eval(cls, angle):
-        if angle.is_number:
-            return sp.pi - sp.Mod(sp.pi - angle, 2 * sp.pi)
-        return None
-
-    def _pythoncode(self, printer) -> str:
-        return f"(math.pi - (math.pi - ({printer._print(self.args[0])})) % (2 * math.pi))"
-
-    def _numpycode(self, printer) -> str:
-        return (f"(numpy.pi - numpy.mod(numpy.pi - ({printer._print(self.args[0])}), "
-                "2 * numpy.pi))")
-
-
-class Where(sp.Function):
-    """``a`` where ``condition`` holds, else ``b``; left unevaluated (sympy's Piecewise
-    simplifies its conditions at every rebuild). Python's conditional expression for one
-    target, ``numpy.where`` for a batch."""
-
-    @classmethod
-    def eval(cls, condition, a, b):
-        return a if condition is sp.true else b if condition is sp.false else None
-
-    def _pythoncode(self, printer) -> str:
-        condition, a, b = (printer._print(v) for v in self.args)
-        return f"(({a}) if ({condition}) else ({b}))"
-
-    def _numpycode(self, printer) -> str:
-        condition, a, b = (printer._print(v) for v in self.args)
-        return f"numpy.where({condition}, {a}, {b})"
-
-
-class _Extreme(sp.Function):
-    """The largest or smallest argument, unevaluated (sympy's Max and Min search for zeros at
-    every rebuild): Python's max/min, numpy's maximum/minimum."""
-
-    evaluated, python, numpy = sp.Max, "max", "numpy.maximum"
-
-    @classmethod
-    def eval(cls, *args):
-        return cls.evaluated(*args) if all(a.is_number for a in args) else None
-
-    def _pythoncode(self, printer) -> str:
-        return f"{self.python}({', '.join(printer._print(v) for v in self.args)})"
-
-    def _numpycode(self, printer) -> str:
-        return reduce(lambda a, b: f"{self.numpy}({a}, {b})", map(printer._print, self.args))
-
-
-class Largest(_Extreme):
-    """The largest argument."""
-
-
-class Smallest(_Extreme):
-    """The smallest argument."""
-
-    evaluated, python, numpy = sp.Min, "min", "numpy.minimum"
-
-
-class Hypot(sp.Function):
-    """sqrt(x^2 + y^2) without overflow or lost digits: ``math.hypot`` / ``numpy.hypot``."""
-
-    @classmethod
-    def eval(cls, x, y):
-        return sp.sqrt(x**2 + y**2) if x.is_number and y.is_number else None
-
-    def _pythoncode(self, printer) -> str:
-        return f"math.hypot({', '.join(map(printer._print, self.args))})"
-
-    def _numpycode(self, printer) -> str:
-        return f"numpy.hypot({', '.join(map(printer._print, self.args))})"
-
-
-def clip(value, low, high):
-    """value limited to [low, high], unevaluated."""
-    return Smallest(Largest(value, low), high)
-
-
 def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
     """theta1, theta2 putting the end of a planar 2R chain (links L1, L2) at (x, y), and the
     distance r of (x, y) from the base, as sympy expressions.
 
     By the law of cosines in its numerically stable half-angle form,
     tan(theta2 / 2) = sqrt(((L1 + L2)^2 - r^2) / (r^2 - (L1 - L2)^2)), the sign of theta2
-    being ``branch``; then theta1 = atan2(y, x) - atan2(L2 sin theta2, L1 + L2 cos theta2).
-    (The textbook theta2 = atan2(+-sqrt(1 - k^2), k) loses all accuracy near the folded
+    being ``branch``; then theta1 = atan2(y, x) - atan2(L2 sin theta2, L1 + L2 cos theta2),
+    with sin and cos of theta2 from the same half angle: with a = (L1 + L2)^2 - r^2 and
+    b = r^2 - (L1 - L2)^2, atan2(2 L2 sqrt(a b), (L1 + L2) b + (L1 - L2) a) (the common
+    factor 1 / (a + b) dropped; for L1 = L2 it is exactly theta2 / 2). (The textbook
+    theta2 = atan2(+-sqrt(1 - k^2), k) loses all accuracy near the folded
     boundary, where k is within rounding of -1.) At the outer and inner boundaries both
     branches coincide (folded: theta2 = +pi for both); at the origin (reachable only when
     L1 = L2) theta1 is arbitrary and 0 is returned. Real only inside the annulus
@@ -201,9 +122,10 @@ def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
     r = Hypot(x, y)
     to_outer = Largest((outer - r) * (outer + r), 0)
     to_inner = Largest((r - inner) * (r + inner), 0)
-    theta2 = Wrap(branch * 2 * sp.atan2(sp.sqrt(to_outer), sp.sqrt(to_inner)))
-    theta1 = Where(sp.Eq(x, 0) & sp.Eq(y, 0), 0,
-                   sp.atan2(y, x) - sp.atan2(L2 * sp.sin(theta2), L1 + L2 * sp.cos(theta2)))
+    half_sin, half_cos = sp.sqrt(to_outer), sp.sqrt(to_inner)  # (times sqrt(a + b))
+    theta2 = Wrap(branch * 2 * sp.atan2(half_sin, half_cos))
+    elbow = sp.atan2(branch * 2 * L2 * half_sin * half_cos, outer * to_inner + (L1 - L2) * to_outer)
+    theta1 = Where(sp.Eq(x, 0) & sp.Eq(y, 0), 0, sp.atan2(y, x) - elbow)
     return Wrap(theta1), theta2, r
 
 
@@ -224,8 +146,20 @@ def _product(matrices) -> sp.Matrix:
 
 
 def _planar_entries(T: sp.Matrix) -> list[sp.Expr]:  # noqa: N803
-    """x, y, cos and sin of the angle of a planar pose, simplified."""
-    return [simplify_kinematic(T[i, j]) for i, j in ((0, 3), (1, 3), (0, 0), (1, 0))]
+    """x, y, cos and sin of the angle of a planar pose, simplified (sin^2 + cos^2 = 1 too)."""
+    return [simplify_kinematic(_pythagoras(simplify_kinematic(T[i, j])))
+            for i, j in ((0, 3), (1, 3), (0, 0), (1, 0))]
+
+
+def _pythagoras(expr: sp.Expr) -> sp.Expr:
+    """sin(a)^2 written 1 - cos(a)^2, so that sin^2 + cos^2 cancels on expanding.
+
+    >>> a = sp.Symbol("a")
+    >>> simplify_kinematic(_pythagoras(3 * sp.sin(a)**2 + 3 * sp.cos(a)**2))
+    3
+    """
+    return expr.replace(lambda e: e.is_Pow and e.exp == 2 and isinstance(e.base, sp.sin),
+                        lambda e: 1 - sp.cos(e.base.args[0])**2)
 
 
 def _band(quadratic, low, high, inside_low, inside_high):
@@ -439,43 +373,14 @@ def _closed(arm) -> _Closed:
     return closed
 
 
-_FAST = {float, int, np.float64}
-
-
-def _floats(*values) -> list[float] | None:
-    """The values as finite Python floats if all are plain numbers (one target), else None
-    (and the array path gives the error, if any)."""
-    out = []
-    for value in values:
-        if type(value) not in _FAST:
-            return None
-        try:
-            number = float(value)
-        except OverflowError:
-            return None
-        if number - number != 0.0:  # NaN or inf
-            return None
-        out.append(number)
-    return out
-
-
-def _row(values, count: int) -> list[float] | None:
-    """One row of ``count`` plain numbers as floats (one target), else None."""
-    if isinstance(values, np.ndarray) and values.shape == (count,):
-        values = values.tolist()
-    if isinstance(values, list | tuple) and len(values) == count:
-        return _floats(*values)
-    return None
-
-
 def _evaluate(kernel: Kernel, columns, one: bool) -> list:
     """The kernel's outputs: floats for ``one`` target (``columns`` floats), else arrays."""
     if one:
         return kernel.single(*columns)
     with np.errstate(divide="ignore", invalid="ignore"):
-        out = kernel(np.stack(np.broadcast_arrays(*columns), axis=-1))
-    flat = out.reshape(*out.shape[:-3], -1)
-    return [flat[..., k] for k in range(flat.shape[-1])]
+        out = kernel.columns(*columns)
+    shape = np.broadcast_shapes(*(np.shape(c) for c in columns))
+    return [v if np.shape(v) == shape else np.broadcast_to(v, shape) for v in out]
 
 
 def _outside(r, closed: _Closed):
@@ -488,7 +393,13 @@ def _any(mask) -> bool:
 
 
 def _result(columns, one: bool) -> np.ndarray:
-    return np.array(columns) if one else np.stack(np.broadcast_arrays(*columns), axis=-1)
+    """The joint columns side by side: (n,) for one target, (..., n) for a batch."""
+    if one:
+        return np.array(columns)
+    out = np.empty((*np.broadcast_shapes(*(np.shape(c) for c in columns)), len(columns)))
+    for k, column in enumerate(columns):
+        out[..., k] = column
+    return out
 
 
 def _unreachable(x, y, r, closed: _Closed, what: str = "target") -> UnreachableError:
@@ -545,7 +456,7 @@ def ik_frame3(arm, x, y=None, phi=None, branch: int = 1) -> np.ndarray:
     """
     closed = _closed(arm)
     _check_branch(branch)
-    pose = _floats(x, y, phi)
+    pose = plain_floats(x, y, phi)
     one = pose is not None
     if not one:
         pose = broadcast_numbers(**_split_targets(x, y, phi))
@@ -611,7 +522,7 @@ def ik_tool(arm, x, y, psi, rest, branch: int = 1, *, check_limits: bool = True)
     closed = _closed(arm)
     kernel = closed.tool
     _check_branch(branch)
-    pose, row = _floats(x, y, psi), _row(rest, arm.n - 3)
+    pose, row = plain_floats(x, y, psi), plain_row(rest, arm.n - 3)
     one = pose is not None and row is not None
     if one:
         if check_limits and not _within(closed.limits[3:], row):
@@ -661,7 +572,7 @@ def ik_tool_auto(arm, x, y, psi, fixed=None, branch: int = 1, *,
     if fixed is None:
         fixed = closed.middle
     m = arm.n - 4
-    pose, row = _floats(x, y, psi), _row(fixed, m)
+    pose, row = plain_floats(x, y, psi), plain_row(fixed, m)
     one = pose is not None and row is not None
     if one:
         if check_limits and not _within(closed.limits[3:-1], row):
@@ -669,41 +580,41 @@ def ik_tool_auto(arm, x, y, psi, fixed=None, branch: int = 1, *,
         fixed = row
     else:
         pose = broadcast_numbers(x=x, y=y, psi=psi)
-        values = _joints_after(arm, fixed, 3, "fixed", pose[0].shape, check_limits, m)
-        fixed = [values[..., k] for k in range(m)]
-    theta1, theta2, theta3, last, x3, y3, r3 = _evaluate(kernel, [*pose, *fixed, float(branch)],
-                                                         one)
+        if not search:  # (the middle of the limits, the search's start, needs no check)
+            values = _joints_after(arm, fixed, 3, "fixed", pose[0].shape, check_limits, m)
+            fixed = [values[..., k] for k in range(m)]
+    theta1, theta2, theta3, last, _, _, r3 = _evaluate(kernel, [*pose, *fixed, float(branch)],
+                                                       one)
     columns = [theta1, theta2, theta3, *fixed, last]
     bad = _outside(r3, closed)
-    if search and _any(bad):
-        columns, (x3, y3, r3) = _searched(closed, pose, float(branch), bad, columns,
-                                          (x3, y3, r3), one)
-        bad = _outside(r3, closed)
+    if one:
+        if search and bad:
+            *columns, _, _, r3 = _evaluate(closed.search, [*pose, columns[3], float(branch)],
+                                           True)
+            bad = _outside(r3, closed)
+        result = np.array(columns)
+    else:
+        result = _result(columns, one)
+        if search and bad.any():
+            r3 = _searched(closed, pose, float(branch), bad, result, r3)
+            bad = _outside(r3, closed)
     if _any(bad):
         raise _out_of_reach(closed, r3, searched=search)
     if check_limits and not (one and _within(closed.limits, columns)):
-        require_within_limits(arm, _result(columns, one), 0,
-                              "the closed form's answer (solve_ik searches within the "
-                              "limits)")
-    return _result(columns, one)
+        require_within_limits(arm, result, 0,
+                              "the closed form's answer (solve_ik searches within the limits)")
+    return result
 
 
-def _searched(closed: _Closed, pose, branch: float, bad, columns, frame3, one: bool):
-    """The columns (theta1..3, d, theta_n) and frame 3's x3, y3, r3 where ``bad`` replaced by
-    the search over the stroke."""
-    wanted = columns[3]
-    if one:
-        theta1, theta2, theta3, d, last, *found = _evaluate(closed.search,
-                                                            [*pose, wanted, branch], True)
-        return [theta1, theta2, theta3, d, last], found
-    inputs = [np.broadcast_to(v, bad.shape)[bad] for v in (*pose, wanted)]
-    outputs = _evaluate(closed.search, [*inputs, branch], False)
-    merged = []
-    for old, new in zip([*columns, *frame3], outputs[:5] + outputs[5:], strict=True):
-        column = np.array(np.broadcast_to(old, bad.shape), dtype=float)
-        column[bad] = new
-        merged.append(column)
-    return merged[:5], merged[5:]
+def _searched(closed: _Closed, pose, branch: float, bad, result, r3) -> np.ndarray:
+    """The search over the stroke for the poses ``bad`` of a batch (those only): their joints
+    written into ``result`` (..., 5); frame 3's distance from the base, those replaced."""
+    inputs = [np.broadcast_to(v, bad.shape)[bad] for v in (*pose, result[..., 3])]
+    *joints, _, _, found = _evaluate(closed.search, [*inputs, branch], False)
+    result[bad] = np.stack(joints, axis=-1)
+    r3 = np.array(r3, dtype=float)
+    r3[bad] = found
+    return r3
 
 
 def _out_of_reach(closed: _Closed, r3, searched: bool) -> UnreachableError:
@@ -778,7 +689,7 @@ class ToolSolutions:
         """The theta5 ranges that reach the pose with slide value d: one range, two mirror
         images, or none; each (low, high) in radians, low in (-pi, pi] and high = low + width
         (so high may pass pi: the range goes on across -pi)."""
-        (d,) = _floats(d) or broadcast_numbers(d=d)
+        (d,) = plain_floats(d) or broadcast_numbers(d=d)
         offset, s_low, s_high, ok = _closed(self.arm).arcs.single(*self.pose, float(d))
         if not ok:
             return ()
@@ -814,7 +725,7 @@ def tool_solutions(arm, x, y, psi) -> ToolSolutions:
     if closed.stroke is None:
         raise ValueError(f"{arm.name}: tool_solutions needs joints like the report's arm: a "
                          "planar RRR start, one limited slide, a last revolute joint")
-    pose = _floats(x, y, psi)
+    pose = plain_floats(x, y, psi)
     if pose is None:
         pose = [float(v) for v in broadcast_numbers(x=x, y=y, psi=psi)]
     s1, e1, ok1, s2, e2, ok2 = closed.intervals.single(*pose)
