@@ -10,43 +10,43 @@ def _zero_posture_tool_x() -> float:
 
 
 QUESTIONS = (
-    Choice("00.1", "A painting robot reads its five joint encoders and must report where the "
+    Choice("00.2", "A painting robot reads its five joint encoders and must report where the "
                    "spray nozzle is, in the base frame. Which problem does it solve?", (
         Option("forward kinematics (proste zadanie kinematyki)",
-               "the joint values are given and the tool position is wanted: that is forward "
+               "The joint values are given and the tool position is wanted: that is forward "
                "kinematics, report section 1.1 (Dane: θ_i, d_i; Szukane: X0, Y0, Z0)",
                right=True),
         Option("inverse kinematics (odwrotne zadanie kinematyki)",
-               "inverse kinematics goes the other way: a desired tool position is given and "
+               "Inverse kinematics goes the other way: a desired tool position is given and "
                "the joint values that reach it are wanted (section 1.2)"),
         Option("statics (analiza statyczna)",
-               "statics asks for forces and torques at rest, not for positions (section 1.3); "
+               "Statics asks for forces and torques at rest, not for positions (section 1.3); "
                "it needs the posture, which forward kinematics gives"),
     )),
-    Number("00.2", "In the zero posture every joint value is 0 (θ4 = 180° is fixed by the "
+    Number("00.1", "In the zero posture every joint value is 0 (θ4 = 180° is fixed by the "
                    "table): links 1 and 2 lie along X0, the link L4 and the tool link L5 point "
                    "back along it. With L1 = L2 = 8, L4 = 5, L5 = 4, what is the tool's X0?",
            7.0, "8 + 8 = 16 out to frame 3, then back 5 (θ4 = 180° turns frame 4 around) and "
                 "back 4 more along the tool link: 16 - 5 - 4 = 7.",
            "Follow the chain: out along L1 and L2, then note which way L4 and L5 point when "
            "θ4 = 180°.", tolerance=0.01, unit="m",
-           mistakes=((25.0, "that adds every length, as if the arm were stretched out; "
+           mistakes=((25.0, "That adds every length, as if the arm were stretched out; "
                             "θ4 = 180° turns the last two links back towards the base"),
-                     (16.0, "that is frame 3, the end of link 2; the tool is two more links on"),
-                     (11.0, "that is frame 5; the tool point is L5 = 4 further along x5"),
+                     (16.0, "That is frame 3, the end of link 2; the tool is two more links on"),
+                     (11.0, "That is frame 5; the tool point is L5 = 4 further along x5"),
                      (15.0, "L4 points back, but so does the tool link (x5 = x4 when θ5 = 0): "
                             "subtract L5 as well")),
            computed=_zero_posture_tool_x),
     Choice("00.3", "The arm holds a 20 N part at rest in its gripper. What does static "
                    "analysis (analiza statyczna) give you?", (
         Option("the joint angles that put the gripper at the part",
-               "that is inverse kinematics; statics takes the posture as given"),
+               "That is inverse kinematics; statics takes the posture as given"),
         Option("the torque of each revolute joint and the force of the slide that hold the "
                "arm still, and the loads its links must carry",
                "yes: the drive loads at rest (report section 1.3); the motors and the slide's "
                "actuator are sized from them", right=True),
         Option("the accelerations of the joints when the part is released",
-               "motion under forces is dynamics, which the report leaves out on purpose: "
+               "Motion under forces is dynamics, which the report leaves out on purpose: "
                "statics is the arm at rest"),
     )),
 )

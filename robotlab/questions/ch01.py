@@ -41,36 +41,36 @@ QUESTIONS = (
            "joints i-1 and i: which link joins joint 4 to joint 5?", tolerance=0.01, unit="m",
            mistakes=((4.0, "L5 = 4 is the tool link beyond frame 5; it is not in the table, "
                            "it is the tool transform"),
-                     (0.0, "a3 = 0 belongs to row 4; row 5 carries a4"),
-                     (7.0, "that is the number the report's example types in "
+                     (0.0, "A3 = 0 belongs to row 4; row 5 carries a4"),
+                     (7.0, "That is the number the report's example types in "
                            "ma_trans(pi/2,7,0,0) (erratum 2.M4); the program's L4 is 5")),
            computed=_row5_a),
     Number("01.3", "Predict, without a computer: row 4 of Table 1 is α3 = 90°, a3 = 0, d4, "
                    "θ4 = 180°. For d4 = 3, what is the entry in row 2, column 4 of the link "
                    "transform from frame 4 to frame 3 (the y component of frame 4's origin in "
                    "frame 3)?",
-           -3.0, "the fourth column of the link transform is (a, -sin α · d, cos α · d): with "
+           -3.0, "The fourth column of the link transform is (a, -sin α · d, cos α · d): with "
                  "α = 90° it is (0, -3, 0). Turning 90° about x3 takes z4 to -y3, and the slide "
                  "moves along z4.",
            "Write the last column of Rx(α) Tx(a) Rz(θ) Tz(d): θ does not enter it.",
            tolerance=0.01, unit="m",
-           mistakes=((3.0, "mind the sign: Rx(90°) turns z onto -y, so the origin moves to "
+           mistakes=((3.0, "Mind the sign: Rx(90°) turns z onto -y, so the origin moves to "
                            "y = -d"),
-                     (0.0, "the zero is the z entry, cos 90° · d; the y entry is -sin 90° · d")),
+                     (0.0, "The zero is the z entry, cos 90° · d; the y entry is -sin 90° · d")),
            computed=_t34_entry),
     Choice("01.4", "A textbook (Spong, Siciliano) lists an arm's table with the columns θ, d, "
                    "a, α in the classic convention. You feed its rows, unchanged, to the "
                    "report's ma_trans, which computes Rx(α) Tx(a) Rz(θ) Tz(d). What do you get?",
            (
         Option("the same tool pose, as the four numbers of a row are the same",
-               "the numbers of a row are not the same: a classic row i holds a and α of the "
+               "The numbers of a row are not the same: a classic row i holds a and α of the "
                "far end of link i, a modified row i those of link i-1"),
         Option("in general a wrong arm: the rows must be converted (a and α shifted by one "
                "row) first",
-               "right: classic row i takes α and a from modified row i+1; a table is "
+               "Classic row i takes α and a from modified row i+1; a table is "
                "meaningless without its convention", right=True),
         Option("the right pose, only expressed in a different base frame",
-               "more than the base moves: every link gets a twist and a length meant for the "
+               "More than the base moves: every link gets a twist and a length meant for the "
                "next joint, so the arm itself changes"),
     )),
 )
