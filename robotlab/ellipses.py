@@ -9,7 +9,10 @@ With ``J`` the two rows (v_x, v_y) of the Jacobian, ``v = J q'`` and ``tau = J^T
 - the tool forces held by joint loads of unit size, ``|J^T F| <= 1``, fill the **force
   ellipse** ``F^T (J J^T) F <= 1``: the same axes, semi-axes 1 / sigma_i;
 - the **manipulability** ``mu = sqrt(det(J J^T)) = sigma_1 sigma_2`` (Yoshikawa's w) is zero
-  exactly at a singular posture.
+  exactly where these two rows lose rank: the tool *point* cannot move in some direction. It
+  sees position only; a posture where the rows (v_x, v_y, omega_z) together lose rank but the
+  tool point still moves every way (the report's arm with its links in line and theta5 = 90
+  deg) has mu > 0.
 
 Where the tool moves fast it pushes weakly, and the other way round. A 2R arm with unit links
 and its elbow square (J = [[-1, -1], [1, 0]]) has mu = L1 L2 |sin theta2| = 1; its force
@@ -61,7 +64,8 @@ def _rows(J) -> np.ndarray:  # noqa: N803
 
 def manipulability(J) -> np.ndarray:  # noqa: N803
     """Yoshikawa's manipulability sqrt(det(J J^T)) of the planar rows J (one per posture of a
-    batch): the area of the velocity ellipse over pi, zero at a singular posture. Computed as
+    batch): the area of the velocity ellipse over pi, zero where the tool point cannot move in
+    some direction (a singularity of position, not of the tool angle). Computed as
     sigma_1 sigma_2, which stays accurate near a singularity (the square root of a rounded
     determinant does not)."""
     return np.prod(np.linalg.svd(_rows(J), compute_uv=False), axis=-1)
@@ -123,16 +127,17 @@ def tool_ellipses(arm: SerialArm, q) -> tuple[Ellipse, Ellipse]:
 def plot_ellipses(arm: SerialArm, Q, titles, *, columns: int = 3,  # noqa: N803
                   velocity_scale: float | None = None, force_scale: float | None = None):
     """Small multiples along a posture sequence Q: in each panel the arm, its velocity ellipse
-    (filled) and force ellipse (dashed) at the tool, and their shared axes. Each kind is drawn at
-    one scale over all panels (by default its largest semi-axis a third of the reach), so the
-    panels compare; the legend gives the scales. Returns the figure."""
+    (filled) and force ellipse (dashed) at the tool, and their shared axes (thin grey lines).
+    Each kind is drawn at one scale over all panels (by default its largest semi-axis a third
+    of the reach for the velocity ellipse, a quarter for the force ellipse), so the panels
+    compare; the legend names the symbols and gives the scales. Returns the figure."""
     Q = np.atleast_2d(np.asarray(Q, dtype=float))  # noqa: N806
     pairs = [tool_ellipses(arm, q) for q in Q]
     reach = plotting.reach(arm, Q)
     if velocity_scale is None:
         velocity_scale = reach / 3 / max(v.lengths[0] for v, _ in pairs)
     if force_scale is None:
-        force_scale = reach / 3 / max(f.lengths[0] for _, f in pairs)
+        force_scale = reach / 4 / max(f.lengths[0] for _, f in pairs)
     rows = -(-len(Q) // columns)
     fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.6 * rows),
                              layout="constrained", squeeze=False)
@@ -143,7 +148,8 @@ def plot_ellipses(arm: SerialArm, Q, titles, *, columns: int = 3,  # noqa: N803
         half = max(v.lengths[0], f.lengths[0])
         for k in range(2):  # the shared axes, through the tool
             ends = v.centre + np.outer([-half, half], v.axes[:, k])
-            ax.plot(*ends.T, color="0.55", lw=0.8, zorder=2)
+            ax.plot(*ends.T, color="0.55", lw=0.8, zorder=2,
+                    label="axes shared by both ellipses" if k == 0 else None)
         ax.fill(*v.boundary().T, color=plotting.PALETTE[0], alpha=0.25, lw=1.5,
                 ec=plotting.PALETTE[0], zorder=4, label="velocity ellipse")
         ax.plot(*f.boundary().T, color=plotting.PALETTE[1], lw=2, ls="--", zorder=5,
@@ -155,10 +161,11 @@ def plot_ellipses(arm: SerialArm, Q, titles, *, columns: int = 3,  # noqa: N803
             plotting.fit_view(ax, np.vstack(drawn), margin=0.1)
         else:
             ax.set_visible(False)
-    handles, labels = axes.flat[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncols=2, fontsize=9,
-               title=f"drawn to scale: 1 m/s as {velocity_scale:.2g} m, 1 N as "
-                     f"{force_scale:.2g} m", title_fontsize=9)
+    handles, _ = axes.flat[0].get_legend_handles_labels()
+    symbols = plotting.arm_legend(frames=False)[:4]  # link, joint, slide guide, tool point
+    fig.legend(handles=[*handles, *symbols], loc="outside lower center", ncols=4,
+               fontsize=9, title=f"drawn to scale: a velocity of 1 m/s as {velocity_scale:.2g} m "
+               f"of the plot, a force of 1 N as {force_scale:.2g} m", title_fontsize=9)
     return fig
 
 

@@ -248,18 +248,38 @@ def posture_panels(arm: SerialArm, Q, titles: Sequence[str], path=None, columns:
 # --- paths and point sets in the plane -------------------------------------------------------
 
 
+# The chain's arrows: Okabe-Ito hues far apart, so that no two arrows look alike
+# (vermillion and orange do, blue and sky blue too).
+CHAIN_COLORS = (PALETTE[0], PALETTE[1], PALETTE[2], PALETTE[3], PALETTE[7], PALETTE[4])
+
+
+def _label_side(start, end, normal, segments, offset: float) -> np.ndarray:
+    """The side (normal or -normal) of the arrow start-end whose label point, ``offset`` from
+    the arrow's middle, is farther from the other arrows ``segments`` [(a, b), ...]."""
+    def clearance(point):
+        gaps = [np.linalg.norm(point - (a + np.clip((point - a) @ (b - a) / max((b - a) @ (b - a),
+                1e-12), 0, 1) * (b - a))) for a, b in segments]
+        return min(gaps, default=np.inf)
+
+    middle = (start + end) / 2
+    return max((normal, -normal), key=lambda side: clearance(middle + offset * side))
+
+
 def plot_chain_vectors(arm: SerialArm, q, labels: Sequence[str], ax=None, *,
-                       title: str | None = None):
+                       title: str | None = None, x_axes: Sequence[int] = ()):
     """The tool position as a sum of vectors: an arrow from each frame origin to the next
     (coincident origins skipped), labelled with ``labels`` in order, and their sum from the
-    base to the tool, dashed.
+    base to the tool, dashed. Each label sits on the side of its arrow clear of the others;
+    ``x_axes`` draws the x axis of those frames (dotted, through their origins, labelled x_k).
 
     >>> from robotlab import report_arm
-    >>> ax = plot_chain_vectors(report_arm(), [0, 1, 0, 2, 0], ["L1", "L2", "d4", "L4", "L5"])
+    >>> ax = plot_chain_vectors(report_arm(), [0, 1, 0, 2, 0], ["L1", "L2", "d4", "L4", "L5"],
+    ...                         x_axes=[3])
     >>> [t.get_text() for t in ax.texts if t.get_text()]
-    ['L1', 'L2', 'd4', 'L4', 'L5', '(X0, Y0)']
+    ['L1', 'L2', 'd4', 'L4', 'L5', '(X0, Y0)', 'x3']
     """
-    origins = arm.frames(q)[:, :2, 3]
+    frames = arm.frames(q)
+    origins = frames[:, :2, 3]
     keep = [0] + [k for k in range(1, len(origins))
                   if not np.allclose(origins[k], origins[k - 1], atol=1e-9)]
     points = origins[keep]
@@ -269,21 +289,30 @@ def plot_chain_vectors(arm: SerialArm, q, labels: Sequence[str], ax=None, *,
     ax = _axes(ax)
     style_xy(ax, title=title)
     size = max(float(np.ptp(points, axis=0).max()), 1.0)
-    ends = [*zip(points[:-1], points[1:], labels, PALETTE, strict=False),
+    ends = [*zip(points[:-1], points[1:], labels, CHAIN_COLORS, strict=False),
             (points[0], points[-1], "(X0, Y0)", "0.35")]
+    segments = [(start, end) for start, end, _, _ in ends]
     for k, (start, end, label, color) in enumerate(ends):
         total = k == len(ends) - 1
         ax.annotate("", end, start, arrowprops=dict(
             arrowstyle="-|>", color=color, lw=1.5 if total else 2.5, ls="--" if total else "-",
             shrinkA=0, shrinkB=0, mutation_scale=16))
         along = (end - start) / max(np.linalg.norm(end - start), 1e-12)
-        normal = (-1 if total else 1) * np.array([-along[1], along[0]])  # the sum's label
-        ha = "left" if normal[0] > 0.3 else "right" if normal[0] < -0.3 else "center"  # right
+        others = segments[:k] + segments[k + 1:]
+        normal = _label_side(start, end, np.array([-along[1], along[0]]), others, 0.05 * size)
+        ha = "left" if normal[0] > 0.3 else "right" if normal[0] < -0.3 else "center"
         ax.text(*((start + end) / 2 + 0.03 * size * normal), label,
                 color=color, ha=ha, va="center", fontsize=11,
                 bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+    drawn = [points]
+    for k in x_axes:  # frames(q) holds the base first, so frame k is row k
+        origin, direction = frames[k, :2, 3], frames[k, :2, 0]
+        line = origin + np.outer([-0.1 * size, 0.2 * size], direction)
+        ax.plot(*line.T, ls=":", color="0.3", lw=1.5, zorder=1)
+        ax.text(*line[1], f"x{k}", color="0.3", fontsize=11, ha="left", va="bottom")
+        drawn.append(line)
     ax.plot(*points[0], "o", color="k", ms=5)
-    fit_view(ax, points, margin=0.2)
+    fit_view(ax, np.vstack(drawn), margin=0.2)
     return ax
 
 

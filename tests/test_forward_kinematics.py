@@ -1,5 +1,7 @@
 """Forward kinematics against hand derivations, symbolic vs numeric, batched vs single."""
 
+import itertools
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -133,8 +135,6 @@ def test_planar_minors_vanish_exactly_on_the_singular_set():
     """Notebook 02: three of the ten 3x3 minors of J's rows (x, y, psi) are L1 L2 s2, L2 s3 and
     -d4, so sin t2 = sin t3 = d4 = 0 is necessary; there all ten vanish. At q = 0 (the report's
     start) the v_x row is zero and a tool force along X0 loads no drive (tau = J^T F)."""
-    import itertools
-
     L1, L2, L4, L5 = sp.symbols("L1 L2 L4 L5", positive=True)
     arm = rl.report_arm(L1=L1, L2=L2, L4=L4, L5=L5)
     _, t2, t3, d4, _ = arm.variables
@@ -153,3 +153,48 @@ def test_planar_minors_vanish_exactly_on_the_singular_set():
     J0 = rl.report_arm().jacobian(np.zeros(5))
     np.testing.assert_allclose(J0[0], 0, atol=1e-12)
     np.testing.assert_allclose(J0.T @ [10, 0, 0, 0, 0, 0], 0, atol=1e-12)
+
+
+def test_at_a_singular_posture_a_combination_of_moving_and_turning_is_lost():
+    """Notebook 02's argument: with sin t2 = sin t3 = d4 = 0 every revolute axis stands on the
+    line l through the base at theta1, the tool a distance h = -L5 sin(t2 + t3 + t5) off it, so
+    each revolute joint moves the tool along l at -h per unit of turning and the slide moves it
+    across l: the rows satisfy v_l + h w_z = 0 (rank 2). At q = (0, 0, 0, 0, 90 deg) that is
+    v_x = 4 w_z: the v_x row [4 4 4 0 4] is not zero (theta5 moves the tool along X0), the
+    tool point moves every way (mu = sqrt(det J_v J_v^T) > 0), only not along X0 without
+    turning. mu = 0 needs the tool on l too (sin theta5 = 0), as at the report's q = 0."""
+    from robotlab import ellipses
+
+    arm = rl.report_arm()
+    planar = arm.jacobian(np.array([0, 0, 0, 0, np.pi / 2]))[[0, 1, 5]]
+    np.testing.assert_allclose(planar, [[4, 4, 4, 0, 4], [11, 3, -5, -1, 0], [1, 1, 1, 0, 1]],
+                               atol=1e-12)
+    assert np.linalg.matrix_rank(planar, tol=1e-9) == 2
+    np.testing.assert_allclose([1, 0, -4] @ planar, 0, atol=1e-12)
+    assert ellipses.manipulability(planar[:2]) == pytest.approx(93.2094, abs=1e-4)
+    rng = np.random.default_rng(7)
+    for t1, t5 in rng.uniform(-np.pi, np.pi, size=(20, 2)):
+        for t2, t3 in itertools.product((0.0, np.pi), repeat=2):
+            q = np.array([t1, t2, t3, 0.0, t5])
+            J = arm.jacobian(q)[[0, 1, 5]]
+            h = -4 * np.sin(t2 + t3 + t5)  # L5 = 4
+            np.testing.assert_allclose([np.cos(t1), np.sin(t1), h] @ J, 0, atol=1e-9)
+            line = np.array([-np.sin(t1), np.cos(t1)])  # normal to l: h is the tool's offset
+            assert line @ arm.fk(q)[:2, 3] == pytest.approx(h, abs=1e-9)
+            mu = ellipses.manipulability(J[:2])
+            assert mu > 1e-6  # sin t5 != 0: the tool point still moves every way
+    q = np.array([0, 0, 0, 0, np.pi])  # theta5 = 180 deg: the tool on l, mu = 0
+    assert ellipses.manipulability(arm.jacobian(q)[:2]) == pytest.approx(0, abs=1e-9)
+
+
+def test_the_reach_bound_is_reached():
+    """Notebook 02: |p_tool| <= L1 + L2 + sqrt(d4^2 + L4^2) + L5 = 16 + sqrt 50 + 4 for d4 in
+    [0, 5], and q = (0, 0, 135 deg, 5, 45 deg) puts the tool there, on X0 (slide and L4
+    together along X0, the tool link too)."""
+    arm = rl.report_arm()
+    bound = 16 + np.sqrt(50) + 4
+    np.testing.assert_allclose(arm.fk([0, 0, np.radians(135), 5, np.radians(45)])[:2, 3],
+                               [bound, 0], atol=1e-12)
+    Q = np.random.default_rng(3).uniform([-np.pi] * 3 + [0, -np.pi], [np.pi] * 3 + [5, np.pi],
+                                         size=(2000, 5))
+    assert np.linalg.norm(arm.fk(Q)[:, :2, 3], axis=1).max() <= bound + 1e-12

@@ -2,6 +2,7 @@
 
 import itertools
 
+import matplotlib.colors
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
@@ -249,3 +250,29 @@ def test_impulses_reach_past_every_finite_value_drawn_and_say_infinite():
     (_, top), (_, bottom) = (head for _, head in _arrows(ax))
     assert top > 1.4 * 21.6 and bottom < -1.4 * 21.6  # not read as "about 21"
     assert [text.get_text() for text in ax.texts].count("∞") == 2
+
+
+def test_chain_vectors_tell_the_links_apart_and_keep_labels_off_other_arrows():
+    """Chapter 02's worked example: five arrows in five distinct hues (not vermillion beside
+    orange), each label closer to its own arrow than to any other, and x3 drawn at theta123."""
+    arm = rl.report_arm()
+    q = np.array([np.radians(20), np.radians(50), np.radians(-40), 3.0, np.radians(60)])
+    ax = pl.plot_chain_vectors(arm, q, ["L1", "L2", "d4", "L4", "L5"], x_axes=[3])
+    arrows = [a for a in ax.texts if hasattr(a, "xyann")][:-1]
+    colours = [a.arrow_patch.get_edgecolor() for a in arrows]
+    assert len({tuple(np.round(c, 3)) for c in colours}) == 5
+    assert not {"#D55E00", "#E69F00"} <= {matplotlib.colors.to_hex(c).upper() for c in colours}
+    segments = [(np.array(a.xyann), np.array(a.xy)) for a in arrows]
+
+    def distance(point, segment):
+        a, b = segment
+        s = np.clip((point - a) @ (b - a) / ((b - a) @ (b - a)), 0, 1)
+        return np.linalg.norm(point - (a + s * (b - a)))
+
+    labels = [t for t in ax.texts if t.get_text() in {"L1", "L2", "d4", "L4", "L5"}]
+    for k, label in enumerate(labels):
+        gaps = [distance(np.array(label.get_position()), s) for s in segments]
+        assert np.argmin(gaps) == k, label.get_text()
+    (x3,) = [line for line in ax.lines if line.get_linestyle() == ":"]
+    direction = np.diff(np.c_[x3.get_xdata(), x3.get_ydata()], axis=0)[0]
+    assert np.degrees(np.arctan2(direction[1], direction[0])) == pytest.approx(30)
