@@ -1,5 +1,5 @@
 """Chapter 02 (forward kinematics): the homogeneous coordinate, the tool position at a posture,
-the report's singular starting posture, the velocity/force duality of the Jacobian. Vectors are
+what a singular posture loses, the velocity/force duality of the Jacobian. Vectors are
 written as the report writes them in MATLAB, [4 0 0 1]' (the ' transposes)."""
 
 from __future__ import annotations
@@ -49,28 +49,39 @@ QUESTIONS = (
                "a right angle to x3 (here link 2's direction), adds its 2 m.",
            hint="Write X0 term by term (one term a link) and evaluate each cosine and sine at "
                 "θ1 = 0, θ12 = 90°, θ123 = 90°, θ1235 = 90°",
-           mistakes=((6.0, "The slide moves along z4 = -y3, that is +X0 here (sin s123 = 1): "
+           mistakes=((6.0, "The slide moves along z4 = -y3, that is +X0 here (s123 = 1): "
                            "its term is +d4 s123, not -d4."),
                      (8.0, "That is link 1 alone: the slide's d4 s123 = 2 is missing."),
                      (7.0, "That is the tool in the zero posture; here θ2 = 90° turns links 2, "
-                           "4 and the tool onto Y0, and the slide adds 2."))),
-    Choice("02.3", "The report's arm starts its program at q = 0, a singular configuration. "
-           "Why is it singular?", (
-               Option("Because every joint variable is zero.",
-                      "Zero is only where the encoders start counting: θ1 = 40° with the rest "
-                      "zero is just as singular, while q = (0, 0, 0, 2 m, 0) is not."),
-               Option("Because links 1 and 2 and the x axis of frame 3 lie on one line "
-                      "through the base and the slide is retracted (d4 = 0): every joint moves "
-                      "the tool across that line, none along it.",
-                      "The condition is sin θ2 = sin θ3 = 0 and d4 = 0. The row v_x of J is "
-                      "then zero: no joint rates move the tool along X0, and a force along X0 "
-                      "loads no drive (the structure carries it).", right=True),
-               Option("Because the slide is at the end of its stroke, d4 = 0.",
-                      "A joint limit is not a singularity: with d4 = 0 but θ2 = 30° the "
-                      "Jacobian has full rank. The singularity needs the links in line too."),
-               Option("Because the tool is as far from the base as it can be.",
-                      "At q = 0 the tool is 7 m from the base, far inside the reach of about "
-                      "27 m: L4 and the tool fold back over link 2."),
+                           "4 and the tool onto Y0, and the slide adds 2."),
+                     (-1.0, "That is Y0: L2 s12 - L4 s123 - L5 s1235 = 8 - 5 - 4. The question "
+                            "asks for X0, the first row of the last column."),
+                     (25.0, "That is L1 + L2 + L4 + L5, every link laid along X0. θ2 = 90° "
+                            "turns link 2, L4 and the tool onto Y0, and θ4 = 180° folds L4 and "
+                            "the tool back; only link 1 and the slide are left along X0."))),
+    Choice("02.3", "At q = (0, 0, 0, 0, 90°) the arm is singular: sin θ2 = sin θ3 = 0 and "
+           "d4 = 0, so J_planar (rows v_x, v_y, ω_z) has rank 2, not 3. What can the tool no "
+           "longer do?", (
+               Option("Move along X0 at all: the row v_x of J_planar is zero.",
+                      "That holds only when the tool lies on the line of the links too (θ5 = 0 "
+                      "or 180°, as at the report's q = 0). Here θ5 = 90° puts the tool 4 m "
+                      "below X0, and every revolute joint swings it along X0 at 4 m/rad: the "
+                      "row v_x is [4 4 4 0 4]."),
+               Option("Move along X0 without turning: whatever the joint rates, v_x = 4 ω_z.",
+                      "Every revolute axis stands on X0 and the tool is 4 m below it, so each "
+                      "revolute joint moves the tool along X0 at 4 m/s per rad/s of turning, "
+                      "and the slide moves it along Y0 only: the rows v_x and 4 ω_z are equal. "
+                      "What is lost is a combination of moving and turning, not a direction "
+                      "of motion alone.", right=True),
+               Option("Nothing: the tool point can still move in every direction of the plane, "
+                      "so the posture is not really singular.",
+                      "The tool point can indeed move every way (the rows v_x and v_y are "
+                      "independent), but the task has three coordinates, (v_x, v_y, ω_z), and "
+                      "rank 2 leaves one combination of them out of reach."),
+               Option("Move along Y0: the slide is retracted, d4 = 0.",
+                      "The end of a stroke is not a singularity, and the slide still moves the "
+                      "tool along -Y0 here (its column is (0, -1, 0)); the row v_y, "
+                      "[11 3 -5 -1 0], is far from zero."),
            )),
     Number("02.4", "At some posture the velocity ellipse of the tool has semi-axes 4 m/s along "
            "Y0 and 0.5 m/s along X0 (for joint rates of unit size). How long is the force "
