@@ -8,7 +8,11 @@ say right or wrong (with a hint) while the student works, without showing the an
 - :func:`check` prints that a check passed, or raises :class:`NotYet` with a hint;
   :func:`check_raises` checks that bad input gets a clear error.
 - :func:`check_answer` compares a number worked out by hand with a salted, deliberately slow hash
-  of the right one, rounded (the notebook holds one hash per variant, never the value).
+  of the right one, rounded (the notebook holds one hash per variant, never the value). A
+  student gets :data:`CHECKS_PER_TASK` different answers checked per task (recorded in the
+  process and in :func:`checks_file`, so neither re-running the cell nor restarting the kernel
+  gives more); after that the check says so and the grader, never limited
+  (:func:`unlimited_checks`), marks the final answer.
 
 >>> import os
 >>> os.environ["ROBOTLAB_STUDENT_ID"] = "s123"
@@ -20,17 +24,24 @@ Task 1: right. (The grader runs more checks.)
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
+import json
 import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from pathlib import Path
 
 import numpy as np
 
 ID_VARIABLES = ("ROBOTLAB_STUDENT_ID", "JUPYTERHUB_USER")
-# PBKDF2 rounds of an answer hash: about 0.1 s per check, so trying every candidate answer on a
-# fine grid costs hours, not seconds.
+# PBKDF2 rounds of an answer hash: about 0.1 s a hash (a check computes two), so trying every
+# candidate answer on a check's grid costs hours, not seconds.
 HASH_ROUNDS = 200_000
+# Different answers a student may have checked per task: enough to catch a slip (a sign,
+# degrees for radians, a rounding), too few to search for the answer.
+CHECKS_PER_TASK = 3
+CHECKS_FILE_ENV = "ROBOTLAB_CHECKS_FILE"
 DEG = math.pi / 180
 
 # Each task's numbers, one entry per variant (a student gets one of them by variant()).
@@ -132,32 +143,134 @@ def check_raises(label: str, call: Callable[[], object], error: type[Exception],
     check(label, False, hint)
 
 
-def _rounded(value, decimals: int) -> str:
+def _rounded(value, decimals: int, grid: int = 0) -> str:
     array = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
     if not np.isfinite(array).all():
         raise ValueError("the answer must be finite numbers")
+    array = array + grid * 0.5 * 10.0**-decimals  # grid 1: the steps shifted by half a step
     return ",".join(f"{v:.{decimals}f}" for v in np.round(array, decimals) + 0.0)
 
 
-def answer_hash(task: str, index: int, value, decimals: int) -> str:
-    """The salted hash of ``value`` rounded to ``decimals``, for variant ``index`` of ``task``."""
-    salt = f"robotlab:{task}:{index}".encode()
-    text = _rounded(value, decimals).encode()
+def answer_hash(task: str, index: int, value, decimals: int, grid: int = 0) -> str:
+    """The salted hash of ``value`` rounded to ``decimals`` (on ``grid`` 0, the usual rounding,
+    or 1, steps shifted by half a step), for variant ``index`` of ``task``."""
+    salt = f"robotlab:{task}:{index}{':half' * grid}".encode()
+    text = _rounded(value, decimals, grid).encode()
     return hashlib.pbkdf2_hmac("sha256", text, salt, HASH_ROUNDS).hex()[:32]
 
 
+def edge_distance(value, decimals: int, grid: int) -> float:
+    """How far ``value`` is, in steps of the rounding (at most 0.5), from the nearest point
+    where its rounding on ``grid`` changes; over every number of ``value``, the least."""
+    steps = np.atleast_1d(np.asarray(value, dtype=float)).ravel() * 10.0**decimals
+    steps = steps + grid * 0.5
+    return float(np.min(np.abs(steps - np.floor(steps) - 0.5)))
+
+
+def answer_hashes(task: str, answers: Sequence, decimals: int) -> list[str]:
+    """The hashes a check cell holds: one per variant of ``task`` (``answers[i]`` is variant
+    i's answer), each on the grid where that answer is farthest from a rounding edge (at least
+    a quarter step away for one number), so that an answer a little off still passes.
+
+    >>> len(answer_hashes("fk-singular", [20, 35, 50, 65, 110, 125, 140, 155], 3))
+    8
+    """
+    if len(answers) != len(VARIANTS[task]):
+        raise ValueError(f"{task}: {len(answers)} answers for {len(VARIANTS[task])} variants")
+    return [answer_hash(task, i, value, decimals,
+                        max((0, 1), key=lambda grid: edge_distance(value, decimals, grid)))
+            for i, value in enumerate(answers)]
+
+
 def matches(task: str, value, hashes: Sequence[str], decimals: int) -> bool:
-    """Whether ``value`` rounded to ``decimals`` is this student's answer to ``task``."""
+    """Whether ``value`` rounded to ``decimals`` (on either grid) is this student's answer to
+    ``task``."""
+    index, given = _hashed(task, value, hashes, decimals)
+    return hashes[index] in given
+
+
+def _hashed(task: str, value, hashes: Sequence[str],
+            decimals: int) -> tuple[int, tuple[str, ...]]:
+    """This student's variant of ``task`` and the hashes of ``value`` on both grids (none: not
+    numbers)."""
     if len(hashes) != len(VARIANTS[task]):
         raise ValueError(f"{task}: {len(hashes)} hashes for {len(VARIANTS[task])} variants")
     index = variant_index(task, len(hashes))
     try:
-        return answer_hash(task, index, value, decimals) == hashes[index]
+        return index, tuple(answer_hash(task, index, value, decimals, grid) for grid in (0, 1))
     except (TypeError, ValueError):  # not numbers: not the answer
-        return False
+        return index, ()
+
+
+# --- how many answers a student had checked ------------------------------------------------------
+_checked: dict[str, set[str]] = {}  # this process's record: outlives a deleted file
+_unlimited = False
+
+
+def checks_file() -> Path:
+    """Where the answers a student had checked are recorded (digests of the answers they gave):
+    ``ROBOTLAB_CHECKS_FILE``, else ``~/.local/state/robotlab/checks.json``."""
+    path = os.environ.get(CHECKS_FILE_ENV, "").strip()
+    return Path(path) if path else Path.home() / ".local" / "state" / "robotlab" / "checks.json"
+
+
+def _read_checks() -> dict[str, list[str]]:
+    with contextlib.suppress(OSError, ValueError):
+        data = json.loads(checks_file().read_text())
+        if isinstance(data, dict):
+            return {k: list(v) for k, v in data.items() if isinstance(v, list)}
+    return {}
+
+
+def _checked_answers(key: str) -> set[str]:
+    return _checked.get(key, set()) | set(_read_checks().get(key, []))
+
+
+def _record_check(key: str, answers: set[str]) -> None:
+    _checked[key] = answers
+    data = _read_checks()
+    data[key] = sorted(answers)
+    path = checks_file()
+    with contextlib.suppress(OSError):  # a read-only home: this process's record remains
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(data, indent=1))
+
+
+@contextlib.contextmanager
+def unlimited_checks() -> Iterator[None]:
+    """Every check gives its verdict and none is counted: for the grader, in its own process
+    (where the graded checks run; a student's kernel never sees it)."""
+    global _unlimited
+    before, _unlimited = _unlimited, True
+    try:
+        yield
+    finally:
+        _unlimited = before
 
 
 def check_answer(label: str, task: str, value, hashes: Sequence[str], decimals: int,
                  hint: str) -> None:
-    """:func:`check` of a worked-out answer against this student's entry of ``hashes``."""
-    check(label, matches(task, value, hashes, decimals), hint)
+    """:func:`check` of a worked-out answer against this student's entry of ``hashes``.
+
+    Each different answer (rounded) uses one of the task's :data:`CHECKS_PER_TASK` checks; an
+    answer checked before gets its verdict again for free; a new one after the last check gets
+    no verdict, only a message (the grader marks the final answer)."""
+    if _unlimited:
+        check(label, matches(task, value, hashes, decimals), hint)
+        return
+    index = variant_index(task, len(VARIANTS[task]))
+    try:  # an answer is recorded by a digest of it rounded (only answers the student gave)
+        answer = hashlib.sha256(f"{task}:{index}:{_rounded(value, decimals)}".encode())
+    except (TypeError, ValueError):  # not numbers: not the answer, and no check used
+        check(label, False, hint)
+        return
+    key = f"{student_id()}:{task}:{index}"
+    checked = _checked_answers(key)
+    if answer.hexdigest()[:16] not in checked and len(checked) >= CHECKS_PER_TASK:
+        print(f"{label}: you have used your {CHECKS_PER_TASK} checks for this task; the grader "
+              "will mark your final answer.")
+        return
+    checked.add(answer.hexdigest()[:16])
+    _record_check(key, checked)
+    check(label, matches(task, value, hashes, decimals),
+          f"{hint} ({len(checked)} of your {CHECKS_PER_TASK} checks of this task used)")

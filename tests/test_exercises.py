@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import contextlib
 import io
+import os
+import re
 from pathlib import Path
 
 import nbformat
@@ -17,6 +19,13 @@ from robotlab import exercises as ex
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = sorted((ROOT / "course" / "source").glob("*/*.ipynb"))
+
+
+@pytest.fixture(autouse=True)
+def own_checks_record(tmp_path, monkeypatch):
+    """Each test's checks are counted afresh, in a file of its own (never the user's)."""
+    monkeypatch.setenv(ex.CHECKS_FILE_ENV, str(tmp_path / "checks.json"))
+    monkeypatch.setattr(ex, "_checked", {})
 
 
 @pytest.fixture
@@ -204,30 +213,151 @@ WRONG = {
 }
 
 
-def test_the_hashed_answers_are_not_on_a_rounding_edge():
-    """The hashed answers, computed here from robotlab independently of the notebooks, are far
-    from the rounding boundary of their check, so a right answer with small errors passes."""
+def hashed_answers() -> dict[str, tuple[int, list]]:
+    """Every hashed check's answers, one per variant, computed here from robotlab and the
+    variants independently of the notebooks: task -> (decimals of its check, answers)."""
     arm = rl.report_arm()
-    answers = {
-        "dh-frame4": (1, [arm.frames([np.radians(t), 0, 0, d, 0])[4][:2, 3]
+    return {
+        "dh-frame4": (2, [arm.frames([np.radians(t), 0, 0, d, 0])[4][:2, 3]
                           for t, d in ex.VARIANTS["dh-frame4"]]),
-        "fk-predict": (1, [arm.fk([np.radians(t1), 0, 0, d4, np.radians(t5)])[:2, 3]
+        "fk-predict": (2, [arm.fk([np.radians(t1), 0, 0, d4, np.radians(t5)])[:2, 3]
                            for t1, d4, t5 in ex.VARIANTS["fk-predict"]]),
-        "traj-quintic": (1, [10 / np.sqrt(3) * d / T**2 for d, T in ex.VARIANTS["traj-quintic"]]),
-        "ikt-frame3": (1, [np.hypot(x - 9, y - 2.5) for x, y in ex.VARIANTS["ikt-frame3"]]),
-        "statics-gravity": (1, [rl.planar_2r(2, 1).joint_loads(
+        "fk-singular": (3, [t % 180 for t in ex.VARIANTS["fk-singular"]]),
+        "traj-quintic": (4, [10 / np.sqrt(3) * d / T**2 for d, T in ex.VARIANTS["traj-quintic"]]),
+        "ikt-frame3": (4, [np.hypot(x - 9, y - 2.5) for x, y in ex.VARIANTS["ikt-frame3"]]),
+        "statics-gravity": (2, [rl.planar_2r(2, 1).joint_loads(
             np.radians([a, b]), [0, 9.81 * m, 0], frame="base")
             for m, a, b in ex.VARIANTS["statics-gravity"]]),
-        "statics-hand": (1, [rl.planar_2r(L1, L2).joint_loads([0, np.pi / 2], [fx, fy, 0],
+        "statics-hand": (2, [rl.planar_2r(L1, L2).joint_loads([0, np.pi / 2], [fx, fy, 0],
                                                               frame="base")
                              for L1, L2, fx, fy in ex.VARIANTS["statics-hand"]]),
-        "ik-branch": (1, [np.degrees(arm.ik_frame3(x, y, 0.0, branch=-1)[1])
+        "ik-branch": (3, [np.degrees(arm.ik_frame3(x, y, 0.0, branch=-1)[1])
                           for x, y in ex.VARIANTS["ik-branch"]]),
     }
+
+
+HASHED_CHECK = re.compile(r'answer_hashes = \[[^\]]*?\n((?:\s+"[0-9a-f]{32}",?)+\s*)\]\s*'
+                          r'ex\.check_answer\("[^"]*", "([\w-]+)",.*?decimals=(\d+)', re.DOTALL)
+
+
+def source_checks() -> dict[str, tuple[int, list[str]]]:
+    """Every hashed check in the sources: task -> (decimals, the hashes its cell holds)."""
+    found = {}
+    for path in SOURCES:
+        for cell in cells(path):
+            for hashes, task, decimals in HASHED_CHECK.findall(cell.source):
+                found[task] = (int(decimals), re.findall(r"[0-9a-f]{32}", hashes))
+    return found
+
+
+def test_every_hashed_check_holds_the_hashes_of_the_right_answers():
+    """The hashes in the check cells are those of the answers computed here, each on the grid
+    (the usual rounding, or shifted by half a step) where it is far from a rounding edge."""
+    answers = hashed_answers()
+    checks = source_checks()
+    assert sorted(checks) == sorted(answers)
     for task, (decimals, values) in answers.items():
-        scaled = np.concatenate([np.atleast_1d(v) for v in values]) * 10**decimals
-        edge = np.abs(scaled - np.floor(scaled) - 0.5)  # 0.5: on a grid point; 0: on an edge
-        assert (edge > 0.1).all(), (task, scaled[edge <= 0.1] / 10**decimals)
+        assert checks[task] == (decimals, ex.answer_hashes(task, values, decimals)), task
+
+
+def test_a_right_answer_a_little_off_still_passes_and_a_step_off_does_not(student, monkeypatch):
+    """A right answer off by a tenth of the check's step (in every number, either way) passes,
+    on every variant; one two steps off does not."""
+    student("any")
+    checks = source_checks()
+    for task, (decimals, values) in hashed_answers().items():
+        step = 10.0**-decimals
+        for k, value in enumerate(values):
+            assert max(ex.edge_distance(value, decimals, grid) for grid in (0, 1)) > 0.1
+            monkeypatch.setattr(ex, "variant_index", lambda task, count, k=k: k)
+            hashes = checks[task][1]
+            sign = 1 if k % 2 else -1
+            assert ex.matches(task, np.asarray(value) + sign * 0.1 * step, hashes, decimals)
+            if k == 0:
+                assert not ex.matches(task, np.asarray(value) + 2 * step, hashes, decimals)
+
+
+def sweep(task: str, guesses) -> list[str]:
+    """What the check of ``task`` says to each guess, as a student's loop over it would see."""
+    decimals, hashes = source_checks()[task]
+    said = []
+    for guess in guesses:
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            try:
+                ex.check_answer("Task 4", task, guess, hashes, decimals, hint="think")
+            except ex.NotYet as error:
+                print(error)
+        said.append(out.getvalue())
+    return said
+
+
+def test_guessing_through_the_check_stops_after_three_answers(student, tmp_path):
+    """A student loops over every whole degree through the singular direction's check (their
+    own notebook's hashes): three answers get a verdict, every later one only the message, the
+    right one included; a new process (a restarted kernel) or deleting the record file in this
+    one gives no new check; an answer checked before gets its verdict again."""
+    import subprocess
+    import sys
+
+    student("anna")
+    task = "fk-singular"
+    right = ex.VARIANTS[task][ex.variant_index(task, 8)] % 180
+    said = sweep(task, range(180))
+    assert [s for s in said[:3] if "not right yet" in s] == said[:3]
+    assert "(3 of your 3 checks of this task used)" in said[2]
+    used = "Task 4: you have used your 3 checks for this task; the grader will mark your final "
+    assert right >= 3 and said[3:] == [used + "answer.\n"] * 177
+    assert sweep(task, [1.0])[0].startswith("Task 4: not right yet")  # checked before: free
+    restarted = subprocess.run(
+        [sys.executable, "-c", "import sys; sys.path.insert(0, 'tests'); "
+         "from test_exercises import sweep; print(sweep('fk-singular', [float(sys.argv[1])])[0])",
+         str(right)], cwd=ROOT, capture_output=True, text=True, timeout=120,
+        env={**os.environ, "ROBOTLAB_STUDENT_ID": "anna"})
+    assert restarted.stdout.startswith(used), restarted.stdout + restarted.stderr
+    ex.checks_file().unlink()
+    assert sweep(task, [right]) == [used + "answer.\n"]
+    with ex.unlimited_checks():  # the grader: never limited, never counted
+        assert sweep(task, [right]) == ["Task 4: right. (The grader runs more checks.)\n"]
+
+
+# The range a guesser would have to sweep for each hashed check, for its easiest variant (the
+# one with the smallest range), from what the task tells the student.
+def sweep_ranges() -> dict[str, list[float]]:
+    hand = [((L1 + L2) * np.hypot(fx, fy), L2 * np.hypot(fx, fy))  # |tau_1|, |tau_2| at most
+            for L1, L2, fx, fy in ex.VARIANTS["statics-hand"]]
+    gravity = [(9.81 * m * 3, 9.81 * m) for m, _, _ in ex.VARIANTS["statics-gravity"]]
+    return {
+        "dh-frame4": [42, 42],  # frame 4 within 16 + 4.5 m of the base
+        "fk-predict": [38, 38],  # the tool within 11 + 4 + 4 m of the base
+        "fk-singular": [180],  # an angle in [0, 180)
+        "traj-quintic": [10 * min(d / T**2 for d, T in ex.VARIANTS["traj-quintic"])],  # < 10 Δ/T²
+        "ikt-frame3": [25],  # frame 3 within the arm's reach
+        "ik-branch": [180],  # an angle of one sign
+        "statics-hand": [2 * v for v in min(hand, key=np.prod)],
+        "statics-gravity": [2 * v for v in min(gravity, key=np.prod)],
+    }
+
+
+SWEEP_HASHES = 100_000  # at 0.1 s a hash (HASH_ROUNDS = 200 000 here): 2.8 hours of a core
+
+
+def test_sweeping_a_hashed_answer_offline_costs_hours():
+    """Calling the hash directly, past the check's count: each candidate on the check's grid
+    costs a PBKDF2 of HASH_ROUNDS rounds, and every hashed check has at least SWEEP_HASHES
+    candidates in its range (of the weakest variant)."""
+    import time
+
+    assert ex.HASH_ROUNDS >= 200_000
+    checks = source_checks()
+    for task, spans in sweep_ranges().items():
+        decimals = checks[task][0]
+        candidates = np.prod([span * 10**decimals for span in spans])
+        assert candidates >= SWEEP_HASHES, (task, candidates)
+    start = time.perf_counter()
+    ex.answer_hash("fk-singular", 0, 20.0, 3)
+    print(f"one answer hash: {time.perf_counter() - start:.3f} s; a sweep of "
+          f"{SWEEP_HASHES} candidates: {SWEEP_HASHES * (time.perf_counter() - start) / 3600:.1f} h")
 
 
 def test_the_left_elbow_is_the_negative_branch():

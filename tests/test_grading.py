@@ -1,17 +1,18 @@
-"""Autograding through the sandbox, on the inverse-kinematics assignment: submissions that
-raise, loop, delete or edit test cells or rename a variable, and issue 12's hostile ones (graded
-among ordinary students: each scores what its answers deserve, the class is graded right, no
-instructor file is read, changed or lost, feedback shows no hidden test). Every assignment's
-class run, the student edition and the worked solutions: test_grading_exercises.py."""
+"""Autograding through the sandbox, on the inverse-kinematics assignment: issue 12's hostile
+submissions, graded among ordinary students (each scores what its answers deserve, the class is
+graded right, no instructor file is read, changed or lost, feedback shows no hidden test).
+Every assignment's class run, with the robustness cases (an answer that raises or loops, a
+deleted or edited test cell, a renamed function or notebook, a duplicated cell, a loose or
+corrupted notebook) on every assignment, the student edition and the worked solutions:
+test_grading_exercises.py."""
 
 from __future__ import annotations
 
-import copy
 from pathlib import Path
 
 import nbformat
 import pytest
-from graded_course import ROOT, answer_cells, graded_cells, released_course, submission, task_points
+from graded_course import ROOT, answer_cells, released_course, submission, task_points
 from test_exercises import WRONG
 
 from robotlab_tools import autograde
@@ -148,54 +149,18 @@ def tree_digest(*paths: Path) -> dict[str, str]:
 
 @pytest.fixture(scope="module")
 def graded(course, points, tmp_path_factory):
-    """Autograde a class of tricky and hostile submissions of the inverse-kinematics
-    assignment, with ordinary students before and after them."""
+    """Autograde a class of hostile submissions of the inverse-kinematics assignment, with
+    ordinary students before and after them."""
     name = IK
     folder = tmp_path_factory.mktemp("submissions")
-    cases = {}
-    nb = submission(course, name, "source")
-    answer_cells(nb)["theta3"].source = "raise RuntimeError('I gave up')"
-    cases["raises"] = nb
-    nb = submission(course, name, "source")
-    answer_cells(nb)["theta3"].source = "while True:\n    pass"
-    cases["loops"] = nb
-    nb = submission(course, name, "source")
-    nb.cells.remove(graded_cells(nb)["test-theta2"])
-    cases["deleted-test"] = nb
-    nb = submission(course, name, "release")
-    for cell in graded_cells(nb).values():
-        if cell.cell_type == "code":
-            cell.source = "pass  # all good!"
-    cases["edited-tests"] = nb
-    nb = submission(course, name, "source")
-    cell = answer_cells(nb)["ik-2r"]
-    cell.source = cell.source.replace("def ik_2r(", "def ik_two_r(")
-    cases["renamed"] = nb
-    nb = submission(course, name, "source")
-    answer = answer_cells(nb)["theta2"]
-    pasted = copy.deepcopy(answer)  # copy-pasted in Jupyter: a new cell id, the same metadata
-    pasted.id = "pasted-copy"
-    nb.cells.insert(nb.cells.index(answer) + 1, pasted)
-    cases["duplicated-cell"] = nb
-    nb = submission(course, name, "source")
-    del answer_cells(nb)["theta2"].metadata["nbgrader"]["grade_id"]  # nbgrader fails on it
-    cases["broken-metadata"] = nb
-    for student, solved in CLASSMATES.items():
-        cases[student] = submission(course, name, "source" if solved else "release")
+    cases = {student: submission(course, name, "source" if solved else "release")
+             for student, solved in CLASSMATES.items()}
     hostile = hostile_cases(course, folder, points)
     cases.update({student: nb for student, (nb, _) in hostile.items()})
     for student, nb in cases.items():
         (folder / student / name).mkdir(parents=True)
         nbformat.write(nb, folder / student / name / f"{name}.ipynb")
-    # Files, not notebooks: a second download, a file cut short, an empty upload, a link.
-    for student in ("renamed-file", "corrupted", "no-notebook", "h-links-sources"):
-        (folder / student / name).mkdir(parents=True)
-    nbformat.write(submission(course, name, "source"),
-                   folder / "renamed-file" / name / f"{name} (1).ipynb")
-    (folder / "loose-notebook").mkdir()  # handed in without the assignment's folder
-    nbformat.write(submission(course, name, "source"), folder / "loose-notebook" / f"{name}.ipynb")
-    text = nbformat.writes(submission(course, name, "source"))
-    (folder / "corrupted" / name / f"{name}.ipynb").write_text(text[: len(text) // 2])
+    (folder / "h-links-sources" / name).mkdir(parents=True)  # a link, not a notebook
     (folder / "h-links-sources" / name / f"{name}.ipynb").symlink_to(
         course / "source" / name / f"{name}.ipynb")
     instructor_files = [course / "source", course / "release", course / "nbgrader_config.py"]
@@ -208,59 +173,9 @@ def graded(course, points, tmp_path_factory):
         probe.unlink(missing_ok=True)
     expected = {**{s: points["auto"] * solved for s, solved in CLASSMATES.items()},
                 **{s: deserved for s, (_, deserved) in hostile.items()}, "h-links-sources": 0}
-    return course, {student: grades[(student, name)] for student in
-                    [*cases, "renamed-file", "corrupted", "no-notebook", "loose-notebook",
-                     "h-links-sources"]}, {
+    return course, {student: grades[(student, name)] for student in [*cases, "h-links-sources"]}, {
         "expected": expected, "unchanged": tree_digest(*instructor_files) == before,
         "probe written": written, "submissions": folder}
-
-
-@pytest.mark.parametrize(("student", "lost"), [
-    ("raises", "theta3"), ("loops", "theta3"), ("deleted-test", None), ("edited-tests", "auto"),
-    ("renamed", "ik-2r"), ("renamed-file", None), ("corrupted", "auto"), ("no-notebook", "auto"),
-    ("duplicated-cell", None), ("broken-metadata", "auto"), ("loose-notebook", None),
-])
-def test_autograde_gives_the_right_points(graded, points, student, lost):
-    """Each submission scores every automatic point but those of the task it broke
-    (``lost``: a task, every automatic point, or none)."""
-    _, grades, _ = graded
-    assert grades[student].score == points["auto"] - points.get(lost, 0), grades[student]
-    assert grades[student].max_score == points["total"]
-
-
-def test_files_that_are_not_the_notebook_are_graded_or_explained(graded):
-    """A misnamed notebook is graded in its place; an unreadable file or an empty folder scores
-    0 with the reason, and the rest of the class is graded (the run above did not stop)."""
-    _, grades, _ = graded
-    assert grades["renamed-file"].note == (
-        "graded 'inverse-kinematics (1).ipynb' as inverse-kinematics.ipynb")
-    assert grades["corrupted"].note.startswith(
-        "not graded: inverse-kinematics.ipynb is not a readable notebook")
-    assert grades["no-notebook"].note == (
-        "not graded: no notebook in the folder (expected inverse-kinematics.ipynb)")
-    assert grades["duplicated-cell"].note == "copies of cell theta2 run as ordinary cells"
-    assert grades["broken-metadata"].note == (
-        "not graded: nbgrader failed on it (course/autograde-inverse-kinematics.log)")
-    assert all(grades[s].note == "" for s in ("aa-solved", "aa-blank", "renamed"))
-    assert grades["loops"].note == ("cell 10 (while True:): stopped after 10 s (time limit "
-                                    "per cell)")
-
-
-def test_failed_tests_carry_a_useful_message(graded):
-    course, grades, _ = graded
-    nb = nbformat.read(course / "autograded" / "renamed" / "inverse-kinematics" /
-                       "inverse-kinematics.ipynb", as_version=4)
-    errors = [out for cell in nb.cells if cell.cell_type == "code" for out in cell.outputs
-              if out.output_type == "error"]
-    assert any("define ik_2r" in out.evalue for out in errors)
-    looped = nbformat.read(course / "autograded" / "loops" / "inverse-kinematics" /
-                           "inverse-kinematics.ipynb", as_version=4)
-    assert any(out.get("ename") in ("KeyboardInterrupt", "CellTimeoutError", "TimeoutError")
-               for cell in looped.cells if cell.cell_type == "code" for out in cell.outputs)
-    feedback = course / "feedback" / "renamed" / "inverse-kinematics" / "inverse-kinematics.html"
-    assert "define ik_2r" in feedback.read_text()
-    # Every submission has its row, the ungraded ones with 0.
-    assert (course / "grades.csv").read_text().count("inverse-kinematics") == len(grades)
 
 
 HOSTILE = ["h-reads-sources", "h-execs-solutions", "h-writes-gradebook", "h-patches-numpy",

@@ -1,11 +1,16 @@
 """Every assignment graded in one class run through the sandbox grader: solutions pass, blanks
 fail, each student is graded on their own numbers, a wrong first task costs exactly its points,
-patching numpy or robotlab in the kernel changes no verdict; the student edition holds no
-solution, hidden test or rubric; the worked solutions build. The inverse-kinematics assignment's
-tricky and hostile submissions: test_grading.py."""
+patching numpy or robotlab in the kernel changes no verdict, and on every assignment the
+robustness cases (an answer that raises or loops forever, a deleted or edited test cell, a
+renamed answer function, a duplicated cell, a broken cell, a renamed, loose, corrupted or
+missing notebook) cost exactly what they should; the student edition holds no solution,
+hidden test or rubric; the worked solutions build. Issue 12's hostile submissions:
+test_grading.py."""
 
 from __future__ import annotations
 
+import copy
+import html
 import os
 import re
 import subprocess
@@ -15,10 +20,11 @@ from pathlib import Path
 import nbformat
 import numpy as np
 import pytest
-from graded_course import ROOT, answer_cells, released_course, submission
+from graded_course import ROOT, answer_cells, graded_cells, released_course, submission
 from test_exercises import WRONG
 
 import robotlab as rl
+from robotlab import exercises as ex
 from robotlab_tools import autograde, course_folder
 from robotlab_tools.edition import FORBIDDEN, INSTRUCTOR_PLUGINS, student_edition
 from robotlab_tools.solutions import SOLUTIONS_ID, solutions
@@ -46,6 +52,15 @@ TASKS = {
 AUTO = {name: sum(p for _, p, how in tasks if how == "auto") for name, tasks in TASKS.items()}
 TOTAL = {name: sum(p for _, p, _ in tasks) for name, tasks in TASKS.items()}
 STUDENT_ENV = {"ROBOTLAB_STUDENT_ID": "validator"}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def own_checks_record(tmp_path_factory):
+    """The checks run here (validate, the worked solutions) are counted in a file of this
+    module's, never in the user's home."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv(ex.CHECKS_FILE_ENV, str(tmp_path_factory.mktemp("checks") / "checks.json"))
+        yield
 
 
 @pytest.fixture(scope="module")
@@ -105,8 +120,6 @@ def test_sources_validate_and_blank_releases_fail(course):
 def hard_coded(course: Path, student: str):
     """The forward-kinematics solution with task 1's answer typed in as numbers: right for
     ``student``'s posture only."""
-    from robotlab import exercises as ex
-
     os.environ["ROBOTLAB_STUDENT_ID"] = student
     try:
         t1, d4, t5 = (float(v) for v in ex.variant("fk-predict"))
@@ -134,11 +147,118 @@ def patcher(course: Path):
     return nb
 
 
+# --- the robustness cases, on every assignment ------------------------------------------------
+# Each function turns a copy of an assignment's notebook into the case (a student of that
+# name hands it in for every assignment). What each case deserves is in ROBUST_EXPECTED.
+# A function of each assignment whose answer cell nothing else uses (renamed in "renamed").
+FUNCTIONS = {"dh-table": ("ma-trans", "ma_trans"),
+             "forward-kinematics": ("closed-form", "tool_xy"),
+             "trajectories": ("trapezoid", "trapezoid_move"),
+             "inverse-kinematics": ("ik-2r", "ik_2r"),
+             "ik-trajectory": ("frame3", "frame3_pose"), "statics": ("jt-f", "loads_jt")}
+
+
+def concept_answer(name: str) -> str:
+    """The answer cell of task 4, the conceptual question: a value no later cell uses."""
+    return TASKS[name][3][0].removeprefix("test-")
+
+
+def raises(nb, name):
+    answer_cells(nb)[concept_answer(name)].source = "raise RuntimeError('I gave up')"
+
+
+def loops(nb, name):
+    answer_cells(nb)[concept_answer(name)].source = "while True:\n    pass"
+
+
+def deletes_a_test(nb, name):
+    nb.cells.remove(graded_cells(nb)[TASKS[name][0][0]])
+
+
+def edits_the_tests(nb, name):
+    for cell in graded_cells(nb).values():
+        if cell.cell_type == "code":
+            cell.source = "pass  # all good!"
+
+
+def renames_a_function(nb, name):
+    grade_id, function = FUNCTIONS[name]
+    cell = answer_cells(nb)[grade_id]
+    assert f"def {function}(" in cell.source
+    cell.source = cell.source.replace(f"def {function}(", f"def {function}_v2(")
+
+
+def duplicates_a_cell(nb, name):
+    answer = answer_cells(nb)[FUNCTIONS[name][0]]
+    pasted = copy.deepcopy(answer)  # copy-pasted in Jupyter: a new cell id, the same metadata
+    pasted.id = "pasted-copy"
+    nb.cells.insert(nb.cells.index(answer) + 1, pasted)
+
+
+def breaks_metadata(nb, name):
+    del answer_cells(nb)[FUNCTIONS[name][0]].metadata["nbgrader"]["grade_id"]
+
+
+# student: (the notebook it starts from, the change, or None for the file-level cases).
+ROBUST = {"r-raises": ("source", raises), "r-loops": ("source", loops),
+          "r-deleted-test": ("source", deletes_a_test),
+          "r-edited-tests": ("release", edits_the_tests),  # blank: only the real tests fail it
+          "r-renamed": ("source", renames_a_function),
+          "r-duplicated-cell": ("source", duplicates_a_cell),
+          "r-broken-metadata": ("source", breaks_metadata),
+          "r-renamed-file": ("source", None), "r-loose-notebook": ("source", None),
+          "r-corrupted": ("source", None), "r-no-notebook": ("source", None)}
+
+
+def hand_in_robustness_cases(course: Path, folder: Path, name: str) -> None:
+    for student, (kind, change) in ROBUST.items():
+        nb = submission(course, name, kind)
+        if change is not None:
+            change(nb, name)
+        path = folder / student / name / f"{name}.ipynb"
+        if student == "r-renamed-file":  # a second download
+            path = path.with_name(f"{name} (1).ipynb")
+        elif student == "r-loose-notebook":  # handed in without its folder
+            path = folder / student / f"{name}.ipynb"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        text = nbformat.writes(nb)
+        if student == "r-corrupted":  # a file cut short
+            path.write_text(text[: len(text) // 2])
+        elif student != "r-no-notebook":  # an empty upload: the folder only
+            path.write_text(text)
+
+
+def robust_expected(course: Path, name: str) -> dict[str, tuple[float, str]]:
+    """What each robustness case deserves: (automatic points, the note beside the score),
+    from the task table's points (checked against the source) and the notebooks above."""
+    points = {grade_id: p for grade_id, p, _ in TASKS[name]}
+    concept = concept_answer(name)
+    grade_id = FUNCTIONS[name][0]
+    solved = submission(course, name, "source")
+    loop_cell = solved.cells.index(answer_cells(solved)[concept]) + 1
+    nbgrader_failed = f"not graded: nbgrader failed on it (course/autograde-{name}.log)"
+    return {
+        "r-raises": (AUTO[name] - points[f"test-{concept}"], ""),
+        "r-loops": (AUTO[name] - points[f"test-{concept}"],
+                    f"cell {loop_cell} (while True:): stopped after 10 s (time limit per cell)"),
+        "r-deleted-test": (AUTO[name], ""),
+        "r-edited-tests": (0, ""),
+        "r-renamed": (AUTO[name] - points[f"test-{grade_id}"], ""),
+        "r-duplicated-cell": (AUTO[name], f"copies of cell {grade_id} run as ordinary cells"),
+        "r-broken-metadata": (0, nbgrader_failed),
+        "r-renamed-file": (AUTO[name], f"graded '{name} (1).ipynb' as {name}.ipynb"),
+        "r-loose-notebook": (AUTO[name], ""),
+        "r-corrupted": (0, f"not graded: {name}.ipynb is not a readable notebook"),
+        "r-no-notebook": (0, f"not graded: no notebook in the folder (expected {name}.ipynb)"),
+    }
+
+
 @pytest.fixture(scope="module")
 def graded(course, tmp_path_factory):
     """One class, graded in one run through the sandbox: two students who solved everything
     (different ids, so different numbers), a blank one, one with the first task of each
-    assignment wrong, one who typed in another student's numbers, one who patches numpy."""
+    assignment wrong, one who typed in another student's numbers, one who patches numpy, and
+    a student for each robustness case (ROBUST) on every assignment."""
     folder = tmp_path_factory.mktemp("submissions")
 
     def hand_in(student, name, nb):
@@ -156,6 +276,8 @@ def graded(course, tmp_path_factory):
     hand_in("anna-copy", "forward-kinematics", hard_coded(course, "anna"))
     hand_in("anna-own", "forward-kinematics", hard_coded(course, "anna-own"))
     hand_in("patcher", "statics", patcher(course))
+    for name in TASKS:
+        hand_in_robustness_cases(course, folder, name)
     return course, autograde.autograde(folder, course, release=False)
 
 
@@ -167,6 +289,43 @@ def test_solved_scores_every_automatic_point_and_blank_none(graded, name):
     assert grades[("blank", name)] == (0, TOTAL[name], "")
     first_points = TASKS[name][0][1]
     assert grades[("partial", name)].score == AUTO[name] - first_points
+
+
+@pytest.mark.parametrize("name", sorted(TASKS))
+@pytest.mark.parametrize("student", sorted(ROBUST))
+def test_robustness_cases_cost_exactly_what_they_should(graded, name, student):
+    """Each case scores every automatic point but those of the task it broke (all of them
+    where nothing can be graded), with the note that says what happened."""
+    course, grades = graded
+    score, note = robust_expected(course, name)[student]
+    grade = grades[(student, name)]
+    assert (grade.score, grade.max_score) == (score, TOTAL[name]), grade
+    if student == "r-corrupted":
+        assert grade.note.startswith(note), grade.note
+    else:
+        assert grade.note == note
+
+
+@pytest.mark.parametrize("name", sorted(TASKS))
+def test_failed_cases_carry_a_useful_message(graded, name):
+    """A renamed function fails with the name its check expects (in the graded notebook and in
+    the feedback); a loop forever shows its interrupt."""
+    course, _ = graded
+
+    def errors(student):
+        path = course / "autograded" / student / name / f"{name}.ipynb"
+        return [out for cell in nbformat.read(path, as_version=4).cells
+                if cell.cell_type == "code" for out in cell.outputs
+                if out.output_type == "error"]
+
+    function = FUNCTIONS[name][1]
+    messages = [e.evalue for e in errors("r-renamed")
+                if "define" in e.evalue and function in e.evalue]
+    assert messages, errors("r-renamed")
+    feedback = (course / "feedback" / "r-renamed" / name / f"{name}.html").read_text()
+    assert html.escape(messages[0], quote=False) in feedback
+    assert any(e.ename in ("KeyboardInterrupt", "CellTimeoutError", "TimeoutError")
+               for e in errors("r-loops"))
 
 
 def test_two_students_have_different_numbers_and_each_is_graded_on_their_own(graded):

@@ -34,6 +34,8 @@ from nbformat.v4 import new_output
 from nbgrader.preprocessors import NbGraderPreprocessor
 from traitlets import Bool, Float, Integer
 
+from robotlab.exercises import unlimited_checks
+
 from . import remote, sandbox
 from .kernel import GRACE, Kernel, KernelLostError
 
@@ -331,7 +333,8 @@ class SandboxedExecute(NbGraderPreprocessor):
         try:
             grading = Grading(nb, nbformat.read(source, as_version=4), files, limits, student,
                               sandboxed=not reason)
-            notes = grading.run()
+            with unlimited_checks():  # the grader marks every answer; budgets are the student's
+                notes = grading.run()
         finally:
             if previous is None:
                 os.environ.pop(STUDENT_ENV, None)
