@@ -21,6 +21,9 @@ c.Autograde.autograde_preprocessors = [
     "robotlab_tools.executor.SandboxedExecute",
     "nbgrader.preprocessors.IgnorePattern",
     "nbconvert.preprocessors.ClearMetadataPreprocessor",
+    # The model answer and rubric beside each written answer, for formgrader (after the
+    # metadata is cleared: the notes' own mark stays, a student's copy of it does not).
+    "robotlab_tools.feedback.GraderNotes",
     "nbgrader.preprocessors.LimitOutput",
     "nbgrader.preprocessors.SaveAutoGrades",
     "nbgrader.preprocessors.AssignLatePenalties",
@@ -32,7 +35,8 @@ c.SandboxedExecute.timeout = 10
 c.SandboxedExecute.notebook_timeout = 120
 c.SandboxedExecute.memory_limit = 2 * 1024**3  # bytes of address space of a kernel
 c.SandboxedExecute.output_limit = 100_000  # bytes of output kept per cell
-# Feedback shows which checks failed and why, never the hidden tests' code.
+# Feedback shows which checks failed and why, never the hidden tests' code nor the grader's
+# notes.
 c.GenerateFeedback.preprocessors = [
     "nbgrader.preprocessors.GetGrades",
     "robotlab_tools.feedback.HideChecks",

@@ -13,13 +13,16 @@ from robotlab_tools import course_folder
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def released_course(tmp_path_factory) -> Path:
-    """A copy of the course folder with every assignment released."""
+def released_course(tmp_path_factory, only: str | None = None) -> Path:
+    """A copy of the course folder with every assignment released (or only the one named)."""
     copy = tmp_path_factory.mktemp("course") / "course"
     shutil.copytree(ROOT / "course", copy, ignore=shutil.ignore_patterns(
         "release", "solution", "submitted", "autograded", "feedback", "gradebook.db",
         "grades.csv"))
-    course_folder.generate(copy)
+    if only:
+        course_folder.nbgrader(copy, "generate_assignment", only, "--force")
+    else:
+        course_folder.generate(copy)
     return copy
 
 

@@ -41,7 +41,7 @@ SCORE, COMMENT = 2, "Right reason; say who carries the force along X0 (the struc
 def course(tmp_path_factory) -> Path:
     """A released course with two autograded submissions: ``STUDENT``'s (every automatic
     task solved, the written answer their own) and a blank one."""
-    course = released_course(tmp_path_factory)
+    course = released_course(tmp_path_factory, only=NAME)
     folder = tmp_path_factory.mktemp("submissions")
     solved = submission(course, NAME, "source")
     answer_cells(solved)[WRITTEN].source = ANSWER
@@ -80,13 +80,15 @@ def test_instructor_grades_a_written_answer_in_formgrader(course, tmp_path):
         try:
             page.goto(f"{url}/lab?token={TOKEN}")
             page.locator(".lm-MenuBar-item", has_text="Nbgrader").click()
-            page.locator(".lm-Menu-item", has_text="Formgrader").click()
+            page.get_by_role("menuitem", name="Formgrader", exact=True).click()
             frame = page.frame_locator("iframe").first
             frame.get_by_role("link", name="Manual Grading").click()
-            frame.get_by_role("link", name=NAME, exact=True).click()
-            frame.get_by_role("link", name=NAME, exact=True).click()  # its notebook
+            frame.locator("table a", has_text=NAME).first.click()  # the assignment
+            frame.locator("table a", has_text=NAME).first.click()  # its notebook
+            waiting = frame.locator("tr", has=frame.locator(".needs-manual-grade .glyphicon-ok"))
+            expect(waiting).to_have_count(1)  # the blank written answer scored 0 as it is
             snap(page, "submissions")
-            frame.locator("tr", has_text="needs manual grade").get_by_role("link").first.click()
+            waiting.locator("a.name-hidden").click()  # "Submission #N": names hidden
             answer = frame.locator(".nbgrader_cell", has=frame.locator(f"#{WRITTEN}"))
             expect(answer).to_contain_text("every revolute axis lies on one line",
                                            timeout=30_000)

@@ -74,9 +74,12 @@ def wait_until_serving(url: str, server: subprocess.Popen, timeout: float = 90) 
 
 
 @contextlib.contextmanager
-def lab_server(work: Path) -> Iterator[str]:
-    """JupyterLab on a copy of notebooks/ in ``work``; yields its base URL."""
-    shutil.copytree(ROOT / "notebooks", work / "notebooks")
+def lab_server(work: Path, folder: Path | None = None) -> Iterator[str]:
+    """JupyterLab on a copy of notebooks/ in ``work`` (or on ``folder``, started in it: e.g. a
+    course folder, for nbgrader's formgrader); yields its base URL."""
+    if folder is None:
+        folder = work / "notebooks"
+        shutil.copytree(ROOT / "notebooks", folder)
     for name, values in SETTINGS.items():
         path = work / "settings" / "@jupyterlab" / f"{name}.jupyterlab-settings"
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -88,9 +91,9 @@ def lab_server(work: Path) -> Iterator[str]:
     server = subprocess.Popen(
         [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--allow-root",
          f"--port={port}", "--ip=127.0.0.1", f"--IdentityProvider.token={TOKEN}",
-         f"--ServerApp.root_dir={work / 'notebooks'}", "--expose-app-in-browser",
+         f"--ServerApp.root_dir={folder}", "--expose-app-in-browser",
          "--JupyterNotebookApp.expose_app_in_browser=True"],
-        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        cwd=folder, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     url = f"http://127.0.0.1:{port}"
     try:
         wait_until_serving(f"{url}/api/status?token={TOKEN}", server)
