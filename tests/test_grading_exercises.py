@@ -228,29 +228,42 @@ def hand_in_robustness_cases(course: Path, folder: Path, name: str) -> None:
             path.write_text(text)
 
 
-def robust_expected(course: Path, name: str) -> dict[str, tuple[float, str]]:
-    """What each robustness case deserves: (automatic points, the note beside the score),
-    from the task table's points (checked against the source) and the notebooks above."""
-    points = {grade_id: p for grade_id, p, _ in TASKS[name]}
-    concept = concept_answer(name)
-    grade_id = FUNCTIONS[name][0]
+def robust_expected(course: Path, name: str) -> dict[str, tuple[set[str], str]]:
+    """What each robustness case deserves: (the automatic tasks it loses, 'all' where nothing
+    can be graded; the note beside its score), from the notebooks above."""
+    concept = f"test-{concept_answer(name)}"
+    function = f"test-{FUNCTIONS[name][0]}"
     solved = submission(course, name, "source")
-    loop_cell = solved.cells.index(answer_cells(solved)[concept]) + 1
-    nbgrader_failed = f"not graded: nbgrader failed on it (course/autograde-{name}.log)"
+    loop_cell = solved.cells.index(answer_cells(solved)[concept_answer(name)]) + 1
+    every = {grade_id for grade_id, _, how in TASKS[name] if how == "auto"}
     return {
-        "r-raises": (AUTO[name] - points[f"test-{concept}"], ""),
-        "r-loops": (AUTO[name] - points[f"test-{concept}"],
+        "r-raises": ({concept}, ""),
+        "r-loops": ({concept},
                     f"cell {loop_cell} (while True:): stopped after 10 s (time limit per cell)"),
-        "r-deleted-test": (AUTO[name], ""),
-        "r-edited-tests": (0, ""),
-        "r-renamed": (AUTO[name] - points[f"test-{grade_id}"], ""),
-        "r-duplicated-cell": (AUTO[name], f"copies of cell {grade_id} run as ordinary cells"),
-        "r-broken-metadata": (0, nbgrader_failed),
-        "r-renamed-file": (AUTO[name], f"graded '{name} (1).ipynb' as {name}.ipynb"),
-        "r-loose-notebook": (AUTO[name], ""),
-        "r-corrupted": (0, f"not graded: {name}.ipynb is not a readable notebook"),
-        "r-no-notebook": (0, f"not graded: no notebook in the folder (expected {name}.ipynb)"),
+        "r-deleted-test": (set(), ""),
+        "r-edited-tests": (every, ""),
+        "r-renamed": ({function}, ""),
+        "r-duplicated-cell": (set(), f"copies of cell {FUNCTIONS[name][0]} run as ordinary cells"),
+        "r-broken-metadata": (every, f"not graded: nbgrader failed on it "
+                              f"(course/autograde-{name}.log)"),
+        "r-renamed-file": (set(), f"graded '{name} (1).ipynb' as {name}.ipynb"),
+        "r-loose-notebook": (set(), ""),
+        "r-corrupted": (every, f"not graded: {name}.ipynb is not a readable notebook"),
+        "r-no-notebook": (every, f"not graded: no notebook in the folder (expected {name}.ipynb)"),
     }
+
+
+def task_scores(course: Path, student: str, name: str) -> dict[str, float] | None:
+    """Each automatic task's score in the gradebook (None: no graded submission there)."""
+    from nbgrader.api import Gradebook, MissingEntry
+
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}") as gradebook:
+        try:
+            notebook = gradebook.find_submission_notebook(name, name, student)
+        except MissingEntry:
+            return None
+        return {grade.name: grade.score for grade in notebook.grades
+                if grade.cell.cell_type == "code"}
 
 
 @pytest.fixture(scope="module")
@@ -294,15 +307,20 @@ def test_solved_scores_every_automatic_point_and_blank_none(graded, name):
 @pytest.mark.parametrize("name", sorted(TASKS))
 @pytest.mark.parametrize("student", sorted(ROBUST))
 def test_robustness_cases_cost_exactly_what_they_should(graded, name, student):
-    """Each case scores every automatic point but those of the task it broke (all of them
-    where nothing can be graded), with the note that says what happened."""
+    """Each case scores every automatic task's points (the source's) but those of the tasks
+    it broke, and all of them where nothing can be graded, with the note that says what
+    happened."""
     course, grades = graded
-    score, note = robust_expected(course, name)[student]
+    lost, note = robust_expected(course, name)[student]
+    deserved = {grade_id: 0 if grade_id in lost else points
+                for grade_id, points, how in TASKS[name] if how == "auto"}
     grade = grades[(student, name)]
-    assert (grade.score, grade.max_score) == (score, TOTAL[name]), grade
-    if student == "r-corrupted":
+    assert (grade.score, grade.max_score) == (sum(deserved.values()), TOTAL[name]), grade
+    if note.startswith("not graded"):  # and no stale entry in the gradebook
+        assert task_scores(course, student, name) is None
         assert grade.note.startswith(note), grade.note
     else:
+        assert task_scores(course, student, name) == deserved
         assert grade.note == note
 
 
