@@ -149,7 +149,7 @@ def patcher(course: Path):
 
 # --- the robustness cases, on every assignment ------------------------------------------------
 # Each function turns a copy of an assignment's notebook into the case (a student of that
-# name hands it in for every assignment). What each case deserves is in ROBUST_EXPECTED.
+# name hands it in for every assignment). What each case deserves: robust_expected().
 # A function of each assignment whose answer cell nothing else uses (renamed in "renamed").
 FUNCTIONS = {"dh-table": ("ma-trans", "ma_trans"),
              "forward-kinematics": ("closed-form", "tool_xy"),
