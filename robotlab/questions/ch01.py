@@ -6,12 +6,6 @@ CommonMark, without mathematics."""
 from robotlab.quiz import Choice, Number, Option
 
 
-def _row5_a() -> float:
-    import robotlab as rl
-
-    return float(rl.report_arm().dh.row(5)[1])
-
-
 def _t34_entry() -> float:
     import sympy as sp
 
@@ -25,26 +19,29 @@ QUESTIONS = (
                    "link before the joint, the offset d and the angle θ of the joint itself. "
                    "Which of them is the joint variable of a prismatic joint?", (
         Option("the twist α", "α is the angle between two joint axes, a constant of the "
-                              "link's shape; no joint changes it"),
+                              "link's shape; no joint changes it."),
         Option("the link length a", "a is the length of the common normal of two axes, fixed "
-                                    "by the link's shape"),
+                                    "by the link's shape."),
         Option("the offset d", "a slide moves frame i along its own z axis, and d is exactly "
-                               "that distance: the report's row 4 has d4(t)", right=True),
+                               "that distance: the report's row 4 has d4(t).", right=True),
         Option("the angle θ", "θ is the variable of a revolute joint; in a prismatic row it is a "
-                              "constant (180° in the report's row 4)"),
+                              "constant (180° in the report's row 4)."),
     )),
-    Number("01.2", "Table 1, row 5 reads (90°, l4, 0, θ5(t)). For the report's arm "
-                   "(L1 = L2 = 8, L4 = 5, L5 = 4), what is the length a of this row, a4?",
-           5.0, "a4 = L4 = 5: the distance from the axis of joint 4 to the axis of joint 5, "
-                "along x4, the link from the slide to the last joint.",
-           "The a of row i is measured along the previous frame's x axis, between the axes of "
-           "joints i-1 and i: which link joins joint 4 to joint 5?", tolerance=0.01, unit="m",
-           mistakes=((4.0, "L5 = 4 is the tool link beyond frame 5; it is not in the table, "
-                           "it is the tool transform"),
-                     (0.0, "A3 = 0 belongs to row 4; row 5 carries a4"),
-                     (7.0, "That is the number the report's example types in "
-                           "ma_trans(pi/2,7,0,0) (erratum 2.M4); the program's L4 is 5")),
-           computed=_row5_a),
+    Choice("01.2", "Row 4 of Table 1 has a3 = 0, although joint 3 and the slide are different "
+                   "joints. What does a3 = 0 say about the arm?", (
+        Option("the slide's axis z4 meets joint 3's axis z3",
+               "a3 is the length of the common normal from z3 to z4; the slide's axis passes "
+               "through joint 3's axis, at frame 3's origin, so that length is 0.", right=True),
+        Option("the slide is pulled all the way in",
+               "How far the slide is out is d4, the joint variable of row 4; a3 is a constant "
+               "of the arm's shape."),
+        Option("joint 3 and the slide have parallel axes",
+               "Parallel axes give a twist of 0; row 4's twist is α3 = 90°: z4 is at right "
+               "angles to z3."),
+        Option("the link L4 has no length",
+               "L4 = 5 is in the next row, as a4: the length from the slide's axis to joint 5's "
+               "axis."),
+    )),
     Number("01.3", "Predict, without a computer: row 4 of Table 1 is α3 = 90°, a3 = 0, d4, "
                    "θ4 = 180°. For d4 = 3, what is the entry in row 2, column 4 of the link "
                    "transform from frame 4 to frame 3 (the y component of frame 4's origin in "
@@ -55,8 +52,8 @@ QUESTIONS = (
            "Write the last column of Rx(α) Tx(a) Rz(θ) Tz(d): θ does not enter it.",
            tolerance=0.01, unit="m",
            mistakes=((3.0, "Mind the sign: Rx(90°) turns z onto -y, so the origin moves to "
-                           "y = -d"),
-                     (0.0, "The zero is the z entry, cos 90° · d; the y entry is -sin 90° · d")),
+                           "y = -d."),
+                     (0.0, "The zero is the z entry, cos 90° · d; the y entry is -sin 90° · d.")),
            computed=_t34_entry),
     Choice("01.4", "A textbook (Spong, Siciliano) lists an arm's table with the columns θ, d, "
                    "a, α in the classic convention. You feed its rows, unchanged, to the "
@@ -64,13 +61,13 @@ QUESTIONS = (
            (
         Option("the same tool pose, as the four numbers of a row are the same",
                "The numbers of a row are not the same: a classic row i holds a and α of the "
-               "far end of link i, a modified row i those of link i-1"),
+               "far end of link i, a modified row i those of link i-1."),
         Option("in general a wrong arm: the rows must be converted (a and α shifted by one "
                "row) first",
                "Classic row i takes α and a from modified row i+1; a table is "
-               "meaningless without its convention", right=True),
+               "meaningless without its convention.", right=True),
         Option("the right pose, only expressed in a different base frame",
                "More than the base moves: every link gets a twist and a length meant for the "
-               "next joint, so the arm itself changes"),
+               "next joint, so the arm itself changes."),
     )),
 )
