@@ -85,9 +85,12 @@ class Dimension:
 
     @property
     def label_point(self) -> np.ndarray:
-        """Where the label is centred: beside the middle of the dimension line, outwards."""
+        """Where the label is centred: beside the middle of the dimension line, outwards, far
+        enough that the label's box (its size estimated from its text) clears the line."""
         p, r = self.line
-        return (p + r) / 2 + 0.9 * abs(self.offset) * self.normal
+        width, height = _text_size(self.label, abs(self.offset))
+        reach = (width * abs(self.normal[0]) + height * abs(self.normal[1])) / 2
+        return (p + r) / 2 + (0.3 * abs(self.offset) + reach) * self.normal
 
 
 @dataclass(frozen=True)
@@ -118,6 +121,14 @@ class Triad:
     origin: np.ndarray
     arrows: dict[str, np.ndarray]
     across: tuple[str, int]
+
+
+def _text_size(label: str, unit: float) -> tuple[float, float]:
+    """A label's box (width, height) in data units, estimated from its visible characters;
+    ``unit`` is the dimension offset (0.06 of the arm's extent), the scale of the figure."""
+    visible = label.replace("$", "").replace("_", "").replace("{", "").replace("}", "")
+    visible = visible.replace("\\theta", "t").replace("^\\circ", "o")
+    return 0.24 * unit * len(visible), 0.55 * unit
 
 
 def _frames(arm: SerialArm, q) -> np.ndarray:
@@ -291,39 +302,57 @@ def _draw_arc(ax, arc: AngleArc) -> None:
     _label(ax, arc.label_point, arc.label, ANGLE_COLOR)
 
 
-def _clear_spot(centre, distance: float, occupied: np.ndarray) -> np.ndarray:
-    """Of eight spots around ``centre``, the one farthest from every ``occupied`` point."""
+def _clear_spot(centre, distance: float, occupied: np.ndarray, width: float = 0.0) -> np.ndarray:
+    """Of eight spots around ``centre``, the one whose label (``width`` long, running away
+    from ``centre``) keeps farthest from every ``occupied`` point."""
     angles = np.radians(np.arange(8) * 45 + 22.5)
     spots = centre + distance * np.c_[np.cos(angles), np.sin(angles)]
+    run = np.linspace(0, 1, 5)[:, None] * np.array([width, 0.0])
+    clearance = [np.linalg.norm(occupied[:, None] - (spot + np.sign(spot - centre) * run),
+                                axis=2).min() for spot in spots]
+    return spots[int(np.argmax(clearance))]
+
+
+def _arrow_label_spot(origin, u, length: float, occupied: np.ndarray) -> np.ndarray:
+    """Where the label of the axis arrow from ``origin`` along ``u`` goes: past its tip or
+    beside it, whichever spot is farthest from every ``occupied`` point (links, arcs, labels)."""
+    side = np.array([-u[1], u[0]])
+    tip = origin + length * u
+    spots = [origin + 1.35 * length * u, tip + 0.45 * length * side, tip - 0.45 * length * side,
+             origin + 0.6 * length * u + 0.5 * length * side,
+             origin + 0.6 * length * u - 0.5 * length * side]
     clearance = [np.linalg.norm(occupied - spot, axis=1).min() for spot in spots]
     return spots[int(np.argmax(clearance))]
 
 
 def _draw_triads(ax, found: list[Triad], length: float, occupied: list) -> list:
-    """The triads' arrows and labels; the labels of axes across the page ('⊙ z_2') go where
-    nothing else is. Returns the points taken."""
-    taken = []
+    """The triads' arrows and labels, each label where nothing else is, and the labels of
+    axes across the page ('⊙ z_2') close to their origin. Returns the points taken."""
+    taken = [triad.origin + s * length * u for triad in found for u in triad.arrows.values()
+             for s in np.linspace(0, 1, 6)]
+    groups: dict[tuple, list[Triad]] = {}  # frames at one point with one axis across: one label
+    for triad in found:
+        groups.setdefault((*np.round(triad.origin, 9), *triad.across), []).append(triad)
+    for group in groups.values():  # first, as they must sit close to their origin
+        name, sense = group[0].across
+        origin = group[0].origin
+        text = f"${ACROSS[sense]}$ " + _axis_label(name, [t.name for t in group])
+        width = 0.35 * length * len(group) + 0.5 * length
+        spot = _clear_spot(origin, 0.35 * length, np.array(occupied + taken), width=width)
+        away = np.sign(spot - origin)  # the label starts at the spot and runs away from the origin
+        _label(ax, spot, text, AXIS_COLORS[name], fontsize=9,
+               ha="left" if away[0] > 0 else "right", va="bottom" if away[1] > 0 else "top")
+        taken += [spot + away * (t * width, 0.2 * length) for t in np.linspace(0, 1, 6)]
     for triad in found:
         for name, u in triad.arrows.items():
             tip = triad.origin + length * u
             ax.annotate("", tip, triad.origin, arrowprops=dict(
                 arrowstyle="-|>", color=AXIS_COLORS[name], lw=1.6, shrinkA=0, shrinkB=0,
                 mutation_scale=11), zorder=6)
-            at = triad.origin + 1.3 * length * u
+            at = _arrow_label_spot(triad.origin, u, length, np.array(occupied + taken))
             _label(ax, at, _axis_label(name, [triad.name]), AXIS_COLORS[name], fontsize=9)
-            taken += [triad.origin + s * length * u for s in (0.5, 1.0, 1.3)]
-    groups: dict[tuple, list[Triad]] = {}  # frames at one point with one axis across: one label
-    for triad in found:
-        groups.setdefault((*np.round(triad.origin, 9), *triad.across), []).append(triad)
-    for group in groups.values():
-        name, sense = group[0].across
-        origin = group[0].origin
-        spot = _clear_spot(origin, 0.6 * length, np.array(occupied + taken))
-        text = f"${ACROSS[sense]}$ " + _axis_label(name, [t.name for t in group])
-        away = spot - origin  # the label starts at the spot and runs away from the origin
-        _label(ax, spot, text, AXIS_COLORS[name], fontsize=9,
-               ha="left" if away[0] > 0 else "right", va="bottom" if away[1] > 0 else "top")
-        taken += [spot, spot + 2 * away]
+            taken += [at + 0.25 * length * np.array(v) for v in
+                      ((0, 0), (1, 0), (-1, 0), (0, 0.6), (0, -0.6))]
     return taken
 
 
@@ -377,7 +406,8 @@ def draw_schematic(arm: SerialArm, q, ax=None, *, dh_names: bool = False,
         _draw_dimension(ax, dim)
     for arc in found_arcs:
         _draw_arc(ax, arc)
-    occupied = [*_sample(drawing.points()), *(d.label_point for d in found_dims),
+    occupied = [*_sample(drawing.points(), 40), *(d.label_point for d in found_dims),
+                *(p for d in found_dims for p in _sample(np.array(d.line), 12)),
                 *(a.label_point for a in found_arcs),
                 *(p for a in found_arcs for p in _arc_points(a))]
     found_triads = triads(arm, q)

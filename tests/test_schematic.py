@@ -1,7 +1,9 @@
 """The schematic's geometry, checked against the arm's geometry worked out by hand (not against
 forward kinematics): the dimension lines measure the links between frame origins, the arcs
 sweep the joint angles from the right axes, the frames' axes across the page are the right
-ones, and no label lies under a joint marker."""
+ones, no label lies under a joint marker, on a link or on another label."""
+
+from itertools import combinations, pairwise
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -118,3 +120,24 @@ def test_the_schematic_refuses_arms_it_cannot_draw():
                                        rl.revolute(a=1)]))
     with pytest.raises(ValueError, match="planar"):
         schematic.triads(spatial, [0.3, 0.4, 0.5])
+
+
+@pytest.mark.parametrize("dh_names", [False, True])
+def test_labels_keep_off_the_links_and_off_each_other(dh_names):
+    """No label's box crosses the centre line of a link, and no two labels' boxes overlap."""
+    q = POSTURES[0]
+    arm = rl.report_arm()
+    ax = schematic.draw_schematic(arm, q, dh_names=dh_names)
+    fig = ax.figure
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    origins = np.asarray(arm.frames(q), dtype=float)[:, :2, 3]
+    s = np.linspace(0, 1, 200)[:, None]
+    links = ax.transData.transform(np.vstack([p + s * (r - p) for p, r in pairwise(origins)]))
+    texts = [t for t in ax.texts if t.get_text() and t.get_transform() == ax.transData]
+    boxes = [t.get_window_extent(renderer).padded(-1) for t in texts]
+    for text, box in zip(texts, boxes, strict=True):
+        assert not any(box.contains(*p) for p in links), f"{text.get_text()!r} is on a link"
+    for i, j in combinations(range(len(texts)), 2):
+        assert not boxes[i].overlaps(boxes[j]), \
+            f"{texts[i].get_text()!r} overlaps {texts[j].get_text()!r}"
