@@ -647,9 +647,21 @@ def plot_frames_3d(transforms, labels: Sequence[str], ax=None, scale: float = 1.
     return ax
 
 
+def _arc_3d(ax, centre, directions, label: str, **style) -> None:
+    """An angle drawn in 3D: the arc through ``centre + directions`` (N x 3), an arrow head at
+    its end and ``label`` beyond its middle (text ``style`` such as ha)."""
+    points = centre + directions
+    ax.plot(*points.T, color=PALETTE[3], lw=1.6)
+    ax.quiver(*points[-2], *(points[-1] - points[-2]), color=PALETTE[3], arrow_length_ratio=3,
+              lw=1.6)
+    ax.text(*(centre + 1.35 * directions[len(directions) // 2]), label, color=PALETTE[3],
+            fontsize=11, **style)
+
+
 def plot_dh_link(alpha, a, theta, d, ax=None, scale: float = 1.2):
-    """Frames i-1 and i of one modified DH link (angles in radians), with the two moves drawn:
-    a along x_{i-1} (dashed), then d along z_i (dotted).
+    """Frames i-1 and i of one modified DH link (angles in radians), with its four motions
+    drawn: the twist alpha about x_{i-1} and the angle theta about z_i as arcs, the two moves
+    a along x_{i-1} (dashed) and d along z_i (dotted), the last two lines drawn.
 
     >>> ax = plot_dh_link(0.0, 3.0, 0.0, 1.5)
     >>> ax.lines[-1].get_data_3d()[2].tolist()  # the d leg rises from z = 0 to 1.5
@@ -658,9 +670,25 @@ def plot_dh_link(alpha, a, theta, d, ax=None, scale: float = 1.2):
     end = np.array(link_transform(alpha, a, theta, d), dtype=float)
     corner = np.array(rot_x(alpha) * trans_x(a), dtype=float)[:3, 3]
     ax = plot_frames_3d([np.eye(4), end], ["$_{i-1}$", "$_i$"], ax, scale)
+    for text in ax.texts:  # x_{i-1} lies on the a leg: its label goes above the axis
+        if text.get_text() == "x$_{i-1}$":
+            text.set_position_3d((0.75 * scale, 0, 0.2 * scale))
+    ax.text(*(end[:3, 3] + [0, 0, 0.25]), "origin $i$  ", fontsize=9, ha="right")
+    turn = np.linspace(0, 1, 24)[:, None]
+    radius = 0.7 * scale
+    twist = turn * alpha  # z_{i-1} turned about x_{i-1}: (0, -sin t, cos t)
+    _arc_3d(ax, corner, radius * np.c_[0 * twist, -np.sin(twist), np.cos(twist)],
+            r"$\alpha_{i-1}$  ", ha="right")
+    ax.plot(*np.c_[corner, corner + np.array([0, 0, scale])], color="0.5", ls="--", lw=0.8)
+    rotation = np.array(rot_x(alpha), dtype=float)[:3, :3]
+    sweep = turn * theta  # x_{i-1} turned about z_i
+    _arc_3d(ax, end[:3, 3], radius * (np.c_[np.cos(sweep), np.sin(sweep), 0 * sweep]
+                                      @ rotation.T), r"$\theta_i$")
+    ax.plot(*np.c_[end[:3, 3], end[:3, 3] + [scale, 0, 0]], color="0.5", ls="--", lw=0.8)
     ax.plot(*np.c_[[0, 0, 0], corner], "k--", lw=1)
     ax.text(*(corner / 2 + [0, -0.6, -0.3]), "a (along $x_{i-1}$)", fontsize=9)
     ax.plot(*np.c_[corner, end[:3, 3]], "k:", lw=1.5)
     ax.text(*((corner + end[:3, 3]) / 2), "  d (along $z_i$)", fontsize=9)
-    ax.view_init(elev=22, azim=-60)
+    ax.view_init(elev=15, azim=-150)  # from behind x: y_i and z_i apart, both arcs seen
+    ax.set_box_aspect(None, zoom=0.88)  # room for the z label
     return ax

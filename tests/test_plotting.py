@@ -172,6 +172,19 @@ def test_dh_link_picture_puts_frame_i_where_the_link_transform_does():
     np.testing.assert_allclose(a_leg, [[0, 0, 0], [a, 0, 0]], atol=1e-12)
     # By hand: Rx(alpha) Tx(a) Rz(theta) Tz(d) puts the origin at (a, -d sin alpha, d cos alpha).
     np.testing.assert_allclose(d_leg[1], [a, -d * np.sin(alpha), d * np.cos(alpha)], atol=1e-12)
+    # The two turns as arcs (by hand): alpha about x_{i-1} at the end of the a leg, from
+    # z_{i-1} = (0, 0, 1) to z_i = (0, -sin alpha, cos alpha); theta about z_i at origin i,
+    # from x_{i-1} to x_i = Rx(alpha) (cos theta, sin theta, 0).
+    twist, turn = (np.array(line.get_data_3d()).T for line in ax.lines
+                   if line.get_color() == pl.PALETTE[3])
+    r = np.linalg.norm(twist[0] - [a, 0, 0])
+    np.testing.assert_allclose(twist[[0, -1]] - [a, 0, 0],
+                               r * np.array([[0, 0, 1], [0, -np.sin(alpha), np.cos(alpha)]]),
+                               atol=1e-12)
+    x_i = [np.cos(theta), np.cos(alpha) * np.sin(theta), np.sin(alpha) * np.sin(theta)]
+    np.testing.assert_allclose(turn[[0, -1]] - d_leg[1], r * np.array([[1, 0, 0], x_i]),
+                               atol=1e-12)
+    assert {t.get_text() for t in ax.texts} >= {r"$\alpha_{i-1}$  ", r"$\theta_i$"}
 
 
 def _arrows(ax):
