@@ -260,6 +260,15 @@ def test_a_huge_answer_is_refused_before_it_is_read(graded):
     assert "too large" in json.dumps(autograded(course, "e-huge").cells[-1].outputs)
 
 
+def test_an_empty_array_which_np_allclose_finds_close_to_anything_is_refused():
+    # np.allclose(np.zeros((0, 2)), [7, 0]) is True: broadcasting compares no element at all
+    empty = {"@": "ndarray", "dtype": "<f8", "shape": [4, 4, 0, 1], "data": []}
+    with pytest.raises(ValueError, match=r"an empty array \(shape \(4, 4, 0, 1\)\)"):
+        remote.decode(empty, None)
+    one = {"@": "ndarray", "dtype": "<f8", "shape": [1, 2], "data": [7.0, 0.0]}
+    assert remote.decode(one, None).tolist() == [[7.0, 0.0]]
+
+
 def test_an_answer_of_too_many_items_in_all_is_refused():
     row = {"@": "list", "items": [0] * 1000}
     many = {"@": "list", "items": [row] * (remote.MAX_ITEMS // 1000 + 1)}

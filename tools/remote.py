@@ -128,6 +128,8 @@ def _array(value: dict, tag: str) -> Any:
     data = value["data"]
     if not isinstance(data, list) or len(data) != math.prod(shape) or len(data) > MAX_ITEMS:
         raise ValueError("the kernel's array could not be read")
+    if 0 in shape:  # broadcasts against anything: np.allclose(np.zeros((0, 2)), x) is True
+        raise ValueError(f"an empty array (shape {shape}) is not an answer")
     if np.dtype(dtype).kind == "c":
         data = [complex(float(re), float(im)) for re, im in data]
     elif not all(type(x) in (bool, int, float) for x in data):
