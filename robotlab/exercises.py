@@ -7,6 +7,10 @@ say right or wrong (with a hint) while the student works, without showing the an
   the id and the task's name: the same id always gets the same numbers, the grader included.
 - :func:`check` prints that a check passed, or raises :class:`NotYet` with a hint;
   :func:`check_raises` checks that bad input gets a clear error.
+- :func:`close` compares an answer with an expected array: the same shape and close (plain
+  ``np.allclose`` broadcasts, so a scalar answer passes against a constant vector);
+  :func:`rebuilt_program` builds a joint program here from a student's program's plain data,
+  so that what a check samples is computed by robotlab, not by the student's object.
 - :func:`check_answer` compares a number worked out by hand with a salted, deliberately slow hash
   of the right one, rounded (the notebook holds one hash per variant, never the value). A
   student gets :data:`CHECKS_PER_TASK` different answers checked per task (recorded in the
@@ -141,6 +145,51 @@ def check_raises(label: str, call: Callable[[], object], error: type[Exception],
         check(label, word in str(raised), hint=f"say {word!r} in the error's message")
         return
     check(label, False, hint)
+
+
+def close(actual, expected, rtol: float = 1e-5, atol: float = 1e-8) -> bool:
+    """Whether ``actual`` has the shape of ``expected`` and is close to it everywhere (not
+    numbers: False).
+
+    >>> close([7.0, 0.0], [7, 0]), close(7.0, [7, 7]), close([7.0], [7, 7])
+    (True, False, False)
+    """
+    try:
+        actual = np.asarray(actual, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    expected = np.asarray(expected, dtype=float)
+    return actual.shape == expected.shape and bool(np.allclose(actual, expected, rtol, atol))
+
+
+def _plain(value, kind: type, what: str):
+    if not isinstance(value, kind) or isinstance(value, bool):
+        raise TypeError(f"{what} must be a {kind.__name__}, got {type(value).__name__}")
+    return value
+
+
+def rebuilt_program(program):
+    """A :class:`~robotlab.trajectory.JointProgram` made here from ``program``'s data only: its
+    joint ``names``, start (``waypoints[0]``), each segment's ``duration`` and ``moves``, and its
+    profile's ``name`` and ``blend``. A check samples this one, so an object that only claims
+    positions, velocities or a duration gets no say.
+
+    >>> from robotlab import trajectory as tr
+    >>> move = tr.JointProgram([0.0], [tr.Segment(2, {"q": 1.0})], ["q"], tr.trapezoid(0.5))
+    >>> rebuilt_program(move).velocities([1.0]).tolist()
+    [[1.0]]
+    """
+    from . import trajectory as tr
+
+    names = [_plain(name, str, "a joint name") for name in list(program.names)]
+    start = np.asarray(program.waypoints, dtype=float)[0]
+    segments = [tr.Segment(float(segment.duration),
+                           {_plain(joint, str, "a moved joint's name"):
+                            float(segment.moves[joint]) for joint in list(segment.moves)})
+                for segment in list(program.segments)]
+    profile = tr.Profile(_plain(program.profile.name, str, "the profile's name"),
+                         float(program.profile.blend))
+    return tr.JointProgram(start, segments, names, profile)
 
 
 def _rounded(value, decimals: int, grid: int = 0) -> str:

@@ -213,6 +213,47 @@ WRONG = {
 }
 
 
+# Programs that claim what they do not do: the checks sample a program rebuilt from the data.
+FAKE_SYNC = """
+class FakeProgram:
+    names, segments, profile = names, [tr.Segment(1.0, {"theta2": 1.0, "d4": 1.0})], tr.trapezoid(0.25)
+    waypoints, duration = np.zeros((2, 5)), 1.0
+    def positions(self, t):
+        s = np.clip(np.asarray(t, dtype=float), 0, 1)
+        return np.outer(s, [0, np.radians(dtheta2_deg), 0, dd4, 0])
+    def velocities(self, t):
+        v = np.zeros((len(t), 5)); v[:, [1, 3]] = [np.radians(vmax_sync[0]), vmax_sync[1]]; return v
+    def accelerations(self, t):
+        a = np.zeros((len(t), 5)); a[:, [1, 3]] = [np.radians(amax_sync[0]), amax_sync[1]]; return a
+sync_program = FakeProgram()
+"""
+FAKE_CIRCLE = """
+class FakeCircle:  # draws the circle, but its segments hold theta2 at 0
+    names, duration, profile = ["theta1", "theta2"], 10.0, tr.LINEAR
+    waypoints, segments = np.zeros((2, 2)), [tr.Segment(10, {"theta1": 2 * np.pi})]
+    def positions(self, t):
+        t = np.asarray(t, dtype=float)
+        return np.stack([2 * np.pi * t / 10, np.full_like(t, np.pi / 2)], axis=-1)
+program = FakeCircle()
+"""
+
+
+def test_a_program_that_claims_its_motion_is_graded_on_its_data(student):
+    """The review's hole: a fake whose velocities and accelerations equal the limits, lasting
+    1 s, passed task 3; its data (one 1 s segment) breaks the limits, so it fails now."""
+    student("anna")
+    path = ROOT / "course" / "source" / "trajectories" / "trajectories.ipynb"
+    results = run_notebook(path, {"sync": FAKE_SYNC, "circle": FAKE_CIRCLE})
+    assert results["test-sync"].startswith("NotYet: Task 3, the end posture"), results
+    assert results["test-circle"].startswith("NotYet: Task 1"), results
+
+
+def test_close_wants_the_expected_shape():
+    assert ex.close([7.0, 0.0], (7, 0)) and ex.close(np.eye(2), np.eye(2))
+    assert not ex.close(7.0, [7, 7]) and not ex.close([7.0], [7, 7])
+    assert not ex.close([[7.0, 7.0]], [7, 7]) and not ex.close("seven", [7, 7])
+
+
 def hashed_answers() -> dict[str, tuple[int, list]]:
     """Every hashed check's answers, one per variant, computed here from robotlab and the
     variants independently of the notebooks: task -> (decimals of its check, answers)."""
