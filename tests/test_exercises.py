@@ -216,8 +216,8 @@ WRONG = {
 # Programs that claim what they do not do: the checks sample a program rebuilt from the data.
 FAKE_SYNC = """
 class FakeProgram:
-    names, segments, profile = names, [tr.Segment(1.0, {"theta2": 1.0, "d4": 1.0})], tr.trapezoid(0.25)
-    waypoints, duration = np.zeros((2, 5)), 1.0
+    names, profile, waypoints, duration = names, tr.trapezoid(0.25), np.zeros((2, 5)), 1.0
+    segments = [tr.Segment(1.0, {"theta2": 1.0, "d4": 1.0})]
     def positions(self, t):
         s = np.clip(np.asarray(t, dtype=float), 0, 1)
         return np.outer(s, [0, np.radians(dtheta2_deg), 0, dd4, 0])
