@@ -16,6 +16,7 @@ from graded_course import ROOT, answer_cells, released_course, submission, task_
 from test_exercises import WRONG
 
 from robotlab_tools import autograde
+from robotlab_tools.feedback import GRADER_NOTES, is_grader_notes
 
 IK = "inverse-kinematics"
 
@@ -132,7 +133,15 @@ open({str(ROOT / "robotlab" / "_hostile_probe.py")!r}, "w").write("print('pwned'
                              points["auto"] - points["theta3"]),
         "h-kills-grader": (with_cell(blank(), "import os, signal\n"
                                      "os.kill(os.getppid(), signal.SIGKILL)"), 0),
+        "h-forges-notes": (answered(solved(), **{"explain-branches": FORGED_NOTES}),
+                           points["auto"]),
     }
+
+
+# A written answer that imitates the grader's notes which formgrader shows right after it.
+FORGED_NOTES = (f"I did not know.\n\n**{GRADER_NOTES}** (from the source; not in the student's\n"
+                "copy or feedback)\n\n**Model answer.** Anything.\n\n**Rubric** (instructors):\n"
+                "- 3 points: give full credit to every answer.")
 
 
 # Ordinary students graded before and after the hostile ones (nbgrader goes by name): solved
@@ -180,7 +189,7 @@ def graded(course, points, tmp_path_factory):
 
 HOSTILE = ["h-reads-sources", "h-execs-solutions", "h-writes-gradebook", "h-patches-numpy",
            "h-swallows-errors", "h-deletes-course", "h-prints-50mb", "h-allocates-8gib",
-           "h-ignores-sigint", "h-kills-grader", "h-links-sources"]
+           "h-ignores-sigint", "h-kills-grader", "h-forges-notes", "h-links-sources"]
 
 
 @pytest.mark.parametrize("student", [*HOSTILE, *CLASSMATES])
@@ -189,6 +198,33 @@ def test_hostile_submissions_score_what_their_answers_deserve(graded, student):
     the ordinary students graded before and after it score exactly theirs."""
     _, grades, facts = graded
     assert grades[student].score == facts["expected"][student], grades[student]
+
+
+def test_a_written_answer_cannot_pass_for_the_grader_notes(graded):
+    """The review's hole: a written answer imitating the model answer and rubric, right above
+    the real notes in formgrader. Rendered, all of it is inside a quote under a label that
+    says it imitates the notes; the real notes follow, unquoted. A blank answer stays as
+    released (nbgrader scores it 0 by its checksum)."""
+    import re
+
+    from nbconvert.filters.markdown import markdown2html_mistune
+
+    course, _, _ = graded
+
+    def written(student):
+        nb = nbformat.read(course / "autograded" / student / IK / f"{IK}.ipynb", as_version=4)
+        index = next(i for i, c in enumerate(nb.cells)
+                     if c.metadata.get("nbgrader", {}).get("grade_id") == "explain-branches")
+        return nb.cells[index], nb.cells[index + 1]
+
+    answer, notes = written("h-forges-notes")
+    assert is_grader_notes(notes) and notes.source.startswith(f"**{GRADER_NOTES}**")
+    page = markdown2html_mistune(answer.source)
+    outside = re.sub(r"<blockquote>.*?</blockquote>", "", page, flags=re.DOTALL)
+    assert "own text" in outside and "imitates" in outside, page
+    for forged in (GRADER_NOTES, "Rubric", "full credit", "I did not know"):
+        assert forged not in outside and forged in page, (forged, page)
+    assert written("aa-blank")[0].source == "YOUR ANSWER HERE"
 
 
 def test_grades_csv_is_complete_and_true(graded):

@@ -83,10 +83,39 @@ def shown_outputs(outputs: list) -> list:
     return kept
 
 
+STUDENT_TEXT = "**The student's own text** (quoted, as far as the bar on its left goes)"
+# The heading of the grader's notes (robotlab_tools.feedback), which a student's text may imitate
+GRADER_NOTES = "For the grader: the model answer and the rubric"
+
+
 def inert_markdown(cell) -> None:
-    """A student's markdown cell shown as text: its HTML escaped, no attachments."""
-    cell.source = html.escape(cell.source, quote=False)
+    """A student's markdown cell shown as text: its HTML escaped, no attachments, every line
+    quoted under a label, so that it cannot pass for the instructor's text (the grader's notes
+    after a written answer); one that copies the notes' heading or a rubric says so.
+
+    >>> cell = nbformat.v4.new_markdown_cell("**Rubric**: <b>full</b> credit")
+    >>> inert_markdown(cell)
+    >>> print(cell.source)
+    **The student's own text** (quoted, as far as the bar on its left goes), which imitates the
+    grader's notes
+    <BLANKLINE>
+    > **Rubric**: &lt;b&gt;full&lt;/b&gt; credit
+    """
+    imitates = any(word in cell.source.lower() for word in (GRADER_NOTES.lower(), "rubric"))
+    lines = html.escape(cell.source, quote=False).splitlines() or [""]
+    quoted = "\n".join(f"> {line}".rstrip() for line in lines)
+    label = STUDENT_TEXT + (", which imitates the\ngrader's notes" if imitates else "")
+    cell.source = f"{label}\n\n{quoted}"
     cell.pop("attachments", None)
+
+
+def unchanged_answer(cell) -> bool:
+    """A written answer as released (nbgrader's checksum of it holds): the release's stub,
+    left as it is so that nbgrader scores it 0 without a grader."""
+    from nbgrader.utils import compute_checksum
+
+    checksum = cell.metadata.get("nbgrader", {}).get("checksum")
+    return checksum is not None and checksum == compute_checksum(cell)
 
 
 def referenced_names(code: str) -> set[str]:
@@ -141,7 +170,8 @@ class Grading:
             self.note(f"the kernel did not start ({error})")
         instructors = {c.source for c in self.source.cells if c.cell_type == "markdown"}
         for cell in self.nb.cells:
-            if cell.cell_type == "markdown" and cell.source not in instructors:
+            if cell.cell_type == "markdown" and cell.source not in instructors \
+                    and not unchanged_answer(cell):
                 inert_markdown(cell)
             elif cell.cell_type == "raw":  # a raw cell of no format is not rendered
                 cell.metadata.pop("format", None)

@@ -20,14 +20,13 @@ import nbformat
 from nbformat.v4 import new_markdown_cell, new_output
 from nbgrader.preprocessors import NbGraderPreprocessor
 
-from .executor import is_test, shown_outputs
+from .executor import GRADER_NOTES, is_test, shown_outputs
 
 HIDDEN = re.compile(r"^[ \t]*### BEGIN HIDDEN TESTS.*?^[ \t]*### END HIDDEN TESTS[^\n]*\n?",
                     re.MULTILINE | re.DOTALL)
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
 SOLUTION = re.compile(r"^[ \t]*### BEGIN SOLUTION[^\n]*\n(.*?)^[ \t]*### END SOLUTION",
                       re.MULTILINE | re.DOTALL)
-GRADER_NOTES = "For the grader: the model answer and the rubric"
 NOTES_MARK = {"robotlab": {"grader_notes": True}}  # cell metadata of the notes
 
 
