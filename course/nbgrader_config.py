@@ -20,9 +20,10 @@ c.OverwriteCells.add_missing_cells = True
 c.Autograde.autograde_preprocessors = [
     "robotlab_tools.executor.SandboxedExecute",
     "nbgrader.preprocessors.IgnorePattern",
-    "nbconvert.preprocessors.ClearMetadataPreprocessor",
-    # The model answer and rubric beside each written answer, for formgrader (after the
-    # metadata is cleared: the notes' own mark stays, a student's copy of it does not).
+    # The model answer and rubric beside each written answer, for formgrader. A cell of the
+    # submission that carries the notes' mark in its metadata is dropped first, so only the
+    # notes put there now carry it (the student's own markdown is quoted under a label by
+    # SandboxedExecute, so that it cannot pass for the notes either).
     "robotlab_tools.feedback.GraderNotes",
     "nbgrader.preprocessors.LimitOutput",
     "nbgrader.preprocessors.SaveAutoGrades",

@@ -71,7 +71,7 @@ class GraderNotes(NbGraderPreprocessor):
                    for c in nbformat.read(path, as_version=4).cells if is_written_answer(c)}
         cells = []
         for cell in nb.cells:
-            if is_grader_notes(cell):  # never a student's (their metadata was cleared), kept out
+            if is_grader_notes(cell):  # a submission's cell marked as notes: a forgery, dropped
                 continue
             cells.append(cell)
             grade_id = cell.metadata.get("nbgrader", {}).get("grade_id")
