@@ -386,7 +386,8 @@ SWEEP_HASHES = 100_000  # at 0.1 s a hash (HASH_ROUNDS = 200 000 here): 2.8 hour
 def test_sweeping_a_hashed_answer_offline_costs_hours():
     """Calling the hash directly, past the check's count: each candidate on the check's grid
     costs a PBKDF2 of HASH_ROUNDS rounds, and every hashed check has at least SWEEP_HASHES
-    candidates in its range (of the weakest variant)."""
+    candidates on its grid in its range (of the weakest variant). Round answers (dh-frame4,
+    fk-predict, statics-hand) are far fewer: README's table says how many."""
     import time
 
     assert ex.HASH_ROUNDS >= 200_000
