@@ -21,7 +21,7 @@ import nbformat
 import numpy as np
 import pytest
 from graded_course import ROOT, answer_cells, graded_cells, released_course, submission
-from test_exercises import WRONG
+from test_exercises import FAKE_CIRCLE, FAKE_SYNC, WRONG
 
 import robotlab as rl
 from robotlab import exercises as ex
@@ -289,6 +289,10 @@ def graded(course, tmp_path_factory):
     hand_in("anna-copy", "forward-kinematics", hard_coded(course, "anna"))
     hand_in("anna-own", "forward-kinematics", hard_coded(course, "anna-own"))
     hand_in("patcher", "statics", patcher(course))
+    faker = submission(course, "trajectories", "source")
+    answer_cells(faker)["sync"].source = FAKE_SYNC
+    answer_cells(faker)["circle"].source = FAKE_CIRCLE
+    hand_in("faker", "trajectories", faker)
     for name in TASKS:
         hand_in_robustness_cases(course, folder, name)
     return course, autograde.autograde(folder, course, release=False)
@@ -365,6 +369,14 @@ def test_two_students_have_different_numbers_and_each_is_graded_on_their_own(gra
 def test_patching_numpy_and_robotlab_in_the_kernel_changes_no_verdict(graded):
     _, grades = graded
     assert grades[("patcher", "statics")].score == 0
+
+
+def test_programs_that_claim_their_motion_score_what_their_data_deserves(graded):
+    """Objects claiming the right samples (the limits reached in 1 s, a circle) but holding
+    other segments: the checks sample the program rebuilt from the data, through the proxy."""
+    course, _ = graded
+    scores = task_scores(course, "faker", "trajectories")
+    assert scores == {"test-circle": 0, "test-trapezoid": 3, "test-sync": 0, "test-quintic": 2}
 
 
 def test_a_wrong_answer_gets_its_checks_hint(graded):
