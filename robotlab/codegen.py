@@ -150,11 +150,23 @@ class Wrap(sp.Function):
         return None
 
     def _pythoncode(self, printer) -> str:
+        if isinstance(self.args[0], sp.atan2):
+            return _atan2_code(self.args[0], printer, "math.atan2")
         pi, tau = printer._print(sp.pi), printer._print(2 * sp.pi)
         return f"({pi} - ({pi} - ({printer._print(self.args[0])})) % ({tau}))"
 
     def _numpycode(self, printer) -> str:
+        if isinstance(self.args[0], sp.atan2):
+            return _atan2_code(self.args[0], printer, "numpy.arctan2")
         return f"wrap_batch({printer._print(self.args[0])})"
+
+
+def _atan2_code(angle: sp.atan2, printer, function: str) -> str:
+    """Wrap(atan2(y, x)) as atan2(y + 0.0, x): atan2 is in [-pi, pi] already, and gives -pi
+    only for y = -0.0, which adding 0.0 turns into +0.0 (so pi). Two to five times cheaper
+    than the wrap."""
+    y, x = (printer._print(v) for v in angle.args)
+    return f"{printer._module_format(function)}({y} + 0.0, {x})"
 
 
 def wrap_batch(angle: np.ndarray) -> np.ndarray:
@@ -204,7 +216,19 @@ class _Extreme(sp.Function):
 
 
 class Largest(_Extreme):
-    """The largest argument."""
+    """The largest argument; Largest(a, 0) is a where a is known to be nonnegative.
+
+    >>> Largest(Hypot(sp.Symbol("x"), sp.Symbol("y"))**2, 0)
+    Hypot(x, y)**2
+    """
+
+    @classmethod
+    def eval(cls, *args):
+        if len(args) == 2 and 0 in args:
+            other = args[1] if args[0] == 0 else args[0]
+            if other.is_nonnegative:
+                return other
+        return super().eval(*args)
 
 
 class Smallest(_Extreme):
@@ -214,7 +238,11 @@ class Smallest(_Extreme):
 
 
 class Hypot(sp.Function):
-    """sqrt(x^2 + y^2) without overflow or lost digits: ``math.hypot`` / ``numpy.hypot``."""
+    """sqrt(x^2 + y^2), nonnegative: ``math.hypot`` for one input (no overflow, no lost
+    digits); for a batch of symbols numpy.sqrt(x*x + y*y) (a third of numpy.hypot's time;
+    within an ulp or two of it, and infinite only beyond 1e154)."""
+
+    is_nonnegative = True
 
     @classmethod
     def eval(cls, x, y):
@@ -225,7 +253,10 @@ class Hypot(sp.Function):
         return f"{hypot}({', '.join(map(printer._print, self.args))})"
 
     def _numpycode(self, printer) -> str:
-        return f"numpy.hypot({', '.join(map(printer._print, self.args))})"
+        x, y = (printer._print(v) for v in self.args)
+        if all(v.is_Symbol for v in self.args):
+            return f"numpy.sqrt({x}*{x} + {y}*{y})"
+        return f"numpy.hypot({x}, {y})"
 
 
 def clip(value, low, high):

@@ -103,10 +103,12 @@ def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
 
     By the law of cosines in its numerically stable half-angle form,
     tan(theta2 / 2) = sqrt(((L1 + L2)^2 - r^2) / (r^2 - (L1 - L2)^2)), the sign of theta2
-    being ``branch``; then theta1 = atan2(y, x) - atan2(L2 sin theta2, L1 + L2 cos theta2),
-    with sin and cos of theta2 from the same half angle: with a = (L1 + L2)^2 - r^2 and
-    b = r^2 - (L1 - L2)^2, atan2(2 L2 sqrt(a b), (L1 + L2) b + (L1 - L2) a) (the common
-    factor 1 / (a + b) dropped; for L1 = L2 it is exactly theta2 / 2). (The textbook
+    being ``branch``, so theta2 = atan2(+-2 sqrt(a b), b - a) with a = (L1 + L2)^2 - r^2 and
+    b = r^2 - (L1 - L2)^2; then theta1 = atan2(y, x) - atan2(L2 sin theta2, L1 + L2 cos theta2),
+    with sin and cos of theta2 from the same half angle: atan2(+-2 L2 sqrt(a b),
+    (L1 + L2) b + (L1 - L2) a) (the common factor 1 / (a + b) dropped; for L1 = L2 it is
+    exactly theta2 / 2), the difference of the two angles taken as one atan2 of (x, y)
+    turned back by the second. (The textbook
     theta2 = atan2(+-sqrt(1 - k^2), k) loses all accuracy near the folded
     boundary, where k is within rounding of -1.) At the outer and inner boundaries both
     branches coincide (folded: theta2 = +pi for both); at the origin (reachable only when
@@ -123,10 +125,13 @@ def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
     to_outer = Largest((outer - r) * (outer + r), 0)
     to_inner = Largest((r - inner) * (r + inner), 0)
     half_sin, half_cos = sp.sqrt(to_outer), sp.sqrt(to_inner)  # (times sqrt(a + b))
-    theta2 = Wrap(branch * 2 * sp.atan2(half_sin, half_cos))
-    elbow = sp.atan2(branch * 2 * L2 * half_sin * half_cos, outer * to_inner + (L1 - L2) * to_outer)
-    theta1 = Where(sp.Eq(x, 0) & sp.Eq(y, 0), 0, sp.atan2(y, x) - elbow)
-    return Wrap(theta1), theta2, r
+    sin2 = branch * 2 * half_sin * half_cos  # sin and cos of theta2, times a + b
+    theta2 = Wrap(sp.atan2(sin2, to_inner - to_outer))
+    # the elbow's angle subtracted by rotating (x, y) back by it: one atan2, not two
+    elbow_x, elbow_y = outer * to_inner + (L1 - L2) * to_outer, L2 * sin2
+    theta1 = Where(sp.Eq(x, 0) & sp.Eq(y, 0), 0,
+                   Wrap(sp.atan2(y * elbow_x - x * elbow_y, x * elbow_x + y * elbow_y)))
+    return theta1, theta2, r
 
 
 def rigid_inverse(T: sp.Matrix) -> sp.Matrix:  # noqa: N803
@@ -139,6 +144,22 @@ def planar_pose(x, y, psi) -> sp.Matrix:
     """The symbolic twin of :func:`robotlab.poses.planar_target`."""
     c, s = sp.cos(psi), sp.sin(psi)
     return sp.Matrix([[c, -s, 0, x], [s, c, 0, y], [0, 0, 1, 0], [0, 0, 0, 1]])
+
+
+def angle_of(s: sp.Expr, c: sp.Expr) -> sp.Expr:
+    """The angle whose sine and cosine are s and c, up to whole turns (for use inside
+    :class:`~robotlab.codegen.Wrap` or a sine or cosine): u when (c, s) is (cos u, sin u)
+    or (-cos u, -sin u) + pi, else atan2(s, c).
+
+    >>> u = sp.Symbol("u")
+    >>> angle_of(-sp.sin(u), -sp.cos(u)), angle_of(u, 1)
+    (u + pi, atan2(u, 1))
+    """
+    for sign, turn in ((1, 0), (-1, sp.pi)):
+        cosine, sine = sign * c, sign * s
+        if isinstance(cosine, sp.cos) and isinstance(sine, sp.sin) and cosine.args == sine.args:
+            return cosine.args[0] + turn
+    return sp.atan2(s, c)
 
 
 def _product(matrices) -> sp.Matrix:
@@ -227,7 +248,7 @@ class _Closed:
         x3, y3, c, s = _planar_entries(planar_pose(self.x, self.y, self.psi)
                                        * rigid_inverse(wrist))
         at = self.at
-        return [(at["x3"], x3), (at["y3"], y3), (at["phi3"], sp.atan2(s, c))]
+        return [(at["x3"], x3), (at["y3"], y3), (at["phi3"], angle_of(s, c))]
 
     def tool_outputs(self) -> list[sp.Expr]:
         """theta1, theta2, theta3 and frame 3's x3, y3, r, after the frame3_of_tool steps."""
@@ -255,7 +276,7 @@ class _Closed:
         xn, yn, c, s = _planar_entries(planar_pose(self.x, self.y, self.psi)
                                        * rigid_inverse(arm.tool))
         at = self.at
-        return [(at["xn"], xn), (at["yn"], yn), (at["psin"], sp.atan2(s, c)),
+        return [(at["xn"], xn), (at["yn"], yn), (at["psin"], angle_of(s, c)),
                 (at["D"], Hypot(at["xn"], at["yn"]))]
 
     @cached_property
