@@ -329,6 +329,16 @@ class _Closed:
     def search(self) -> Kernel | None:
         """(x, y, psi, d wanted, branch) -> theta1..3, d, theta_n, x3, y3, r3 with d in its stroke
         bringing frame 3 closest to sqrt(L1^2 + L2^2) from the base, then closest to d wanted."""
+        return self._stroke_kernel(keep_reaching=False)
+
+    @cached_property
+    def auto_searched(self) -> Kernel | None:
+        """As :attr:`search`, but d is d wanted wherever the policy reaches the pose with it:
+        :attr:`auto` and :attr:`search` in one pass over a batch (which poses the policy
+        misses follows from frame n's distance alone, before any joint is solved)."""
+        return self._stroke_kernel(keep_reaching=True)
+
+    def _stroke_kernel(self, keep_reaching: bool) -> Kernel | None:
         if self.stroke is None:
             return None
         d, (A, B, C), (low, high) = self.stroke  # noqa: N806
@@ -344,7 +354,14 @@ class _Closed:
         farthest = Where(rho2(low) >= rho2(high), low, high)
         nothing = Where(rho2(vertex) > (D + best)**2, vertex, farthest)
         first = ok1 & (sp.Not(ok2) | (sp.Abs(near1 - wanted) <= sp.Abs(near2 - wanted)))
-        steps = [*self.frame_n, (d, Where(first, near1, Where(ok2, near2, nothing))),
+        chosen = Where(first, near1, Where(ok2, near2, nothing))
+        if keep_reaching:  # the policy's frame 3: at best from the base, or as near as it gets
+            rho = sp.sqrt(rho2(wanted))
+            policy_r = Largest(Smallest(best, D + rho), sp.Abs(D - rho))
+            reaches = ((policy_r <= self.outer + self.slack)
+                       & (policy_r >= self.inner - self.slack))
+            chosen = Where(reaches, wanted, chosen)
+        steps = [*self.frame_n, (d, chosen),
                  *self.seen_from_n, self.policy_step(), *self.frame3_of_tool]
         outputs = self.tool_outputs()
         return Kernel([sp.Matrix([[*outputs[:3], d, self.arm.variables[-1], *outputs[3:]]])],
@@ -604,9 +621,13 @@ def ik_tool_auto(arm, x, y, psi, fixed=None, branch: int = 1, *,
         if not search:  # (the middle of the limits, the search's start, needs no check)
             values = _joints_after(arm, fixed, 3, "fixed", pose[0].shape, check_limits, m)
             fixed = [values[..., k] for k in range(m)]
-    theta1, theta2, theta3, last, _, _, r3 = _evaluate(kernel, [*pose, *fixed, float(branch)],
-                                                       one)
-    columns = [theta1, theta2, theta3, *fixed, last]
+    if search and not one:  # the policy, and the search where it misses, in one pass
+        *columns, _, _, r3 = _evaluate(closed.auto_searched, [*pose, *fixed, float(branch)],
+                                       one)
+    else:
+        theta1, theta2, theta3, last, _, _, r3 = _evaluate(kernel,
+                                                           [*pose, *fixed, float(branch)], one)
+        columns = [theta1, theta2, theta3, *fixed, last]
     bad = _outside(r3, closed)
     if one:
         if search and bad:

@@ -125,3 +125,21 @@ def test_chapter_05_s_policy_on_the_rectangle_crosses_exactly_the_links_the_text
     q_tool = arm.ik_tool(xy[:, 0], xy[:, 1], 0.0, [2.5, 0.0], branch=+1)
     pairs = {pair for q in q_tool[::20] for pair in rl.self_collisions(arm, q)}
     assert pairs == {("1-2", "4-5"), ("1-2", "5-tool"), ("2-3", "4-5")}
+
+
+@pytest.mark.parametrize("branch", [1, -1])
+def test_a_batch_with_poses_the_policy_misses_agrees_with_one_call_per_pose(branch):
+    """The batch decides in one pass where d4 = 2.5 reaches and searches the stroke elsewhere;
+    one call per pose tries the policy first, then the search: the same joints."""
+    rng = np.random.default_rng(11)
+    Q = rng.uniform([-np.pi, -np.pi, -np.pi, 0, -np.pi], [np.pi, np.pi, np.pi, 5, np.pi],
+                    (400, 5))
+    T = ARM.fk(Q)
+    x, y, psi = T[:, 0, 3], T[:, 1, 3], ik.planar_angle(T)
+    batch = ARM.ik_tool_auto(x, y, psi, branch=branch)
+    singles = np.array([ARM.ik_tool_auto(*map(float, p), branch=branch)
+                        for p in zip(x, y, psi, strict=True)])
+    assert_reaches(batch, T, atol=1e-7)
+    assert np.sum(batch[:, 3] != 2.5) >= 5  # the search was needed
+    regular = np.abs(np.sin(batch[:, 1])) > 1e-3
+    np.testing.assert_allclose(batch[regular], singles[regular], atol=1e-12)
