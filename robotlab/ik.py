@@ -190,8 +190,9 @@ def _band(quadratic, low, high, inside_low, inside_high):
     A, B, C = quadratic  # noqa: N806
 
     def roots(value):
-        disc = B**2 - 4 * A * (C - value**2)
-        half = sp.sqrt(Largest(disc, 0)) / (2 * A)
+        square = value.args[0]**2 if isinstance(value, sp.Abs) else value**2
+        disc = (B / (2 * A))**2 - (C - square) / A  # (the discriminant over 4 A^2)
+        half = sp.sqrt(Largest(disc, 0))
         return -B / (2 * A) - half, -B / (2 * A) + half, disc
 
     u1, u2, disc_high = roots(inside_high)  # sqrt(.) <= inside_high between u1 and u2
@@ -358,8 +359,9 @@ class _Closed:
         if keep_reaching:  # the policy's frame 3: at best from the base, or as near as it gets
             rho = sp.sqrt(rho2(wanted))
             policy_r = Largest(Smallest(best, D + rho), sp.Abs(D - rho))
-            reaches = ((policy_r <= self.outer + self.slack)
-                       & (policy_r >= self.inner - self.slack))
+            reaches = policy_r <= self.outer + self.slack
+            if self.inner > self.slack:  # (else frame 3 is never too near the base)
+                reaches &= policy_r >= self.inner - self.slack
             chosen = Where(reaches, wanted, chosen)
         steps = [*self.frame_n, (d, chosen),
                  *self.seen_from_n, self.policy_step(), *self.frame3_of_tool]
