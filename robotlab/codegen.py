@@ -55,11 +55,23 @@ class MathPrinter(PythonCodePrinter):
 
 
 class BatchPrinter(NumPyPrinter):
-    """numpy code for a batch; a conjunction as nested ``logical_and`` (numpy's
-    ``logical_and.reduce`` of a tuple first stacks its operands into a new array)."""
+    """numpy code for a batch; a conjunction (disjunction) as nested ``logical_and``
+    (``logical_or``): numpy's ``reduce`` of a tuple first stacks its operands into a new array."""
 
     def _print_And(self, expr) -> str:  # noqa: N802
         return reduce(lambda a, b: f"numpy.logical_and({a}, {b})", map(self._print, expr.args))
+
+    def _print_Or(self, expr) -> str:  # noqa: N802
+        return reduce(lambda a, b: f"numpy.logical_or({a}, {b})", map(self._print, expr.args))
+
+    def _as_ordered_terms(self, expr, order=None):
+        """A sum's numbers first (added to what follows as one operation), then its positive
+        terms, then those it subtracts: 128 - a**2 - b, not -a**2 - b + 128 (one negation
+        and one addition over the batch fewer)."""
+        terms = super()._as_ordered_terms(expr, order=order)
+        if not expr.is_Add:
+            return terms
+        return sorted(terms, key=lambda t: 0 if t.is_number else 1 + t.could_extract_minus_sign())
 
 
 class Kernel:

@@ -358,10 +358,11 @@ class _Closed:
         chosen = Where(first, near1, Where(ok2, near2, nothing))
         if keep_reaching:  # the policy's frame 3: at best from the base, or as near as it gets
             rho = sp.sqrt(rho2(wanted))
-            policy_r = Largest(Smallest(best, D + rho), sp.Abs(D - rho))
-            reaches = policy_r <= self.outer + self.slack
+            # (best < L1 + L2: only the circle's nearest point |D - rho| can be too far)
+            reaches = sp.Abs(D - rho) <= self.outer + self.slack
             if self.inner > self.slack:  # (else frame 3 is never too near the base)
-                reaches &= policy_r >= self.inner - self.slack
+                reaches &= Largest(Smallest(best, D + rho), sp.Abs(D - rho)) >= (self.inner
+                                                                                - self.slack)
             chosen = Where(reaches, wanted, chosen)
         steps = [*self.frame_n, (d, chosen),
                  *self.seen_from_n, self.policy_step(), *self.frame3_of_tool]
