@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache, cached_property, reduce
 
 import numpy as np
@@ -777,7 +777,26 @@ def tool_solutions(arm, x, y, psi) -> ToolSolutions:
     found = [(s, e) for s, e, ok in ((s1, e1, ok1), (s2, e2, ok2)) if ok]
     if len(found) == 2 and found[0][1] >= found[1][0]:
         found = [(found[0][0], found[1][1])]
-    return ToolSolutions(arm, tuple(pose), str(arm.variables[3]), tuple(found))
+    solutions = ToolSolutions(arm, tuple(pose), str(arm.variables[3]), tuple(found))
+    return replace(solutions, intervals=_snapped(solutions, arm.dh.joints[3].limits))
+
+
+def _snapped(solutions: ToolSolutions, stroke) -> tuple[tuple[float, float], ...]:
+    """The intervals with an end that misses a stroke limit by rounding moved onto it. An end
+    is a root of a quadratic in d; at a double root (the elbow stretched with the slide at its
+    limit) it is known only to about sqrt(machine epsilon) times the lengths, ~1e-7, and the
+    pose's own slide value fell just outside (q = (1.5, 0, pi, 0, 0): (1.9e-7, 5.0)). The limit
+    is kept only where some theta_n reaches the pose there."""
+    low, high = stroke
+    near = 1e-6 * max(1.0, high - low)
+    snapped = []
+    for start, end in solutions.intervals:
+        if 0 < start - low <= near and solutions.theta_intervals(low):
+            start = low
+        if 0 < high - end <= near and solutions.theta_intervals(high):
+            end = high
+        snapped.append((start, end))
+    return tuple(snapped)
 
 
 def frame3_pose(arm, q) -> np.ndarray:

@@ -3,7 +3,7 @@ solution set, one target and a batch alike; every answer checked by forward kine
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 import robotlab as rl
@@ -75,14 +75,11 @@ def test_the_policy_keeps_mid_stroke_where_it_reaches():
 
 
 @given(postures)
+@example(np.array([1.5, 0.0, np.pi, 0.0, 0.0]))  # stretched elbow, slide at its limit
 def test_the_solution_set_holds_the_pose_s_own_joints_and_only_solutions(q_true):
     T, pose = pose_of(q_true)
     solutions = ik.tool_solutions(ARM, *pose)
-    # An interval's end is a root of a quadratic in d; where the pose's own d lies at a double
-    # root (the elbow stretched: the pose on the edge of what the slide reaches) the root is
-    # known only to about sqrt(machine epsilon) times the lengths, ~1e-7 (hypothesis found
-    # q = (1.5, 0, pi, 0, 0): interval (1.9e-7, 5.0)).
-    assert any(lo - 1e-6 <= q_true[3] <= hi + 1e-6 for lo, hi in solutions.intervals)
+    assert any(lo - 1e-9 <= q_true[3] <= hi + 1e-9 for lo, hi in solutions.intervals)
     rng = np.random.default_rng(0)
     for lo, hi in solutions.intervals:
         for d in (lo, hi, rng.uniform(lo, hi)):
