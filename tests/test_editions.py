@@ -336,6 +336,9 @@ def present_to_the_end(show, outline) -> dict[str, float]:
         if index == len(outline) - 1 and shown == fragments:
             break
         show.keyboard.press("Space")
+        # Reveal marks a fragment shown a moment after the key: the last slide's projection
+        # copy was once read as not shown yet (1 clean-clone CI run in 4)
+        show.wait_for_timeout(200)
         step = show.evaluate(WHERE)
         assert step == [index, len(outline), shown + 1, fragments] if shown < fragments \
             else step[:3] == [index + 1, len(outline), 0], f"Space from {where} went to {step}"
