@@ -58,6 +58,11 @@ class BatchPrinter(NumPyPrinter):
     """numpy code for a batch; a conjunction (disjunction) as nested ``logical_and``
     (``logical_or``): numpy's ``reduce`` of a tuple first stacks its operands into a new array."""
 
+    def _print_Pow(self, expr, rational=False):  # noqa: N802 - sympy's printer protocol
+        if expr.exp == -1:  # (numpy's power by -1.0 takes twice a division's time)
+            return f"1.0/{self.parenthesize(expr.base, PRECEDENCE['Pow'], strict=False)}"
+        return super()._print_Pow(expr, rational=rational)
+
     def _print_And(self, expr) -> str:  # noqa: N802
         return reduce(lambda a, b: f"numpy.logical_and({a}, {b})", map(self._print, expr.args))
 
@@ -120,8 +125,10 @@ class Kernel:
     def _batch(self):
         """The numpy evaluator, compiled on the first batch (many kernels only see one input)."""
         inputs, program, reduced = self._program
+        program, reduced = _from_half_tangents(program, reduced)
         return _compile(_source(inputs, program, reduced, BatchPrinter()),
-                        {"numpy": np, "functools": functools, "wrap_batch": wrap_batch})
+                        {"numpy": np, "functools": functools, "wrap_batch": wrap_batch,
+                         "atan2_batch": atan2_batch})
 
     def inline(self, inputs: Sequence[str], outputs: Sequence[str], indent: str) -> list[str]:
         """The one-input evaluator as lines of Python to paste into generated code: the inputs
@@ -163,22 +170,60 @@ class Wrap(sp.Function):
 
     def _pythoncode(self, printer) -> str:
         if isinstance(self.args[0], sp.atan2):
-            return _atan2_code(self.args[0], printer, "math.atan2")
+            return _atan2_code(*self.args[0].args, printer)
         pi, tau = printer._print(sp.pi), printer._print(2 * sp.pi)
         return f"({pi} - ({pi} - ({printer._print(self.args[0])})) % ({tau}))"
 
     def _numpycode(self, printer) -> str:
         if isinstance(self.args[0], sp.atan2):
-            return _atan2_code(self.args[0], printer, "numpy.arctan2")
+            return _atan2_code(*self.args[0].args, printer)
         return f"wrap_batch({printer._print(self.args[0])})"
 
 
-def _atan2_code(angle: sp.atan2, printer, function: str) -> str:
-    """Wrap(atan2(y, x)) as atan2(y + 0.0, x): atan2 is in [-pi, pi] already, and gives -pi
-    only for y = -0.0, which adding 0.0 turns into +0.0 (so pi). Two to five times cheaper
-    than the wrap."""
-    y, x = (printer._print(v) for v in angle.args)
-    return f"{printer._module_format(function)}({y} + 0.0, {x})"
+class Angle(sp.Function):
+    """atan2(y, x) in (-pi, pi], and 0 where x = y = 0 (of either sign): the atan2 of
+    (y + 0.0, x + 0.0), since adding 0.0 turns -0.0 into +0.0 and changes nothing else. A
+    guard against the origin at the cost of two additions.
+
+    >>> Kernel([sp.Matrix([[Angle(*sp.symbols("y x"))]])], sp.symbols("y x")).single(-0.0, -0.0)
+    [0.0]
+    """
+
+    @classmethod
+    def eval(cls, y, x):
+        return sp.atan2(y, x) if y.is_number and x.is_number and (x != 0 or y != 0) else None
+
+    def _pythoncode(self, printer) -> str:
+        return _atan2_code(*self.args, printer, plus_zero=True)
+
+    def _numpycode(self, printer) -> str:
+        return _atan2_code(*self.args, printer, plus_zero=True)
+
+
+def _atan2_code(y, x, printer, plus_zero: bool = False) -> str:
+    """Wrap(atan2(y, x)) as atan2 with its -pi made +pi: atan2 is in [-pi, pi] already, and
+    gives -pi for y = -0.0 or a y < 0 within rounding of the negative x axis. Two to five
+    times cheaper than the wrap. For one input, Python's conditional expression (on a name
+    bound by :=, used at once, so nested uses cannot clash); for a batch, :func:`atan2_batch`."""
+    y, x = (printer._print(v) + (" + 0.0" if plus_zero else "") for v in (y, x))
+    if isinstance(printer, NumPyPrinter):
+        return f"atan2_batch({y}, {x})"
+    pi = printer._print(sp.pi)
+    return f"({pi} if (_angle := {printer._module_format('math.atan2')}({y}, {x})) == -{pi} " \
+           "else _angle)"
+
+
+def atan2_batch(y, x) -> np.ndarray:
+    """numpy.arctan2 in (-pi, pi]: its -pi made +pi (in place, a third of a where's time).
+
+    >>> atan2_batch(np.array([-0.0, -1e-300]), -1.0).tolist()
+    [3.141592653589793, 3.141592653589793]
+    """
+    angle = np.arctan2(y, x)
+    if np.ndim(angle):
+        np.copyto(angle, np.pi, where=angle == -np.pi)
+        return angle
+    return np.float64(np.pi) if angle == -np.pi else angle
 
 
 def wrap_batch(angle: np.ndarray) -> np.ndarray:
@@ -236,11 +281,14 @@ class Largest(_Extreme):
 
     @classmethod
     def eval(cls, *args):
-        if len(args) == 2 and 0 in args:
-            other = args[1] if args[0] == 0 else args[0]
-            if other.is_nonnegative:
-                return other
+        if len(args) == 2:
+            for zero, other in (args, args[::-1]):
+                if zero.is_zero and other.is_nonnegative:
+                    return other
         return super().eval(*args)
+
+    def _eval_is_nonnegative(self):
+        return True if any(a.is_nonnegative for a in self.args) else None
 
 
 class Smallest(_Extreme):
@@ -350,6 +398,26 @@ def _without_aliases(program, outputs):
         else:
             kept.append((symbol, expression))
     return kept, [e.xreplace(alias) for e in outputs]
+
+
+def _from_half_tangents(program, outputs):
+    """The program with each sine and cosine of one argument, where it needs both, taken from
+    one tangent of the half angle: t = tan(a / 2), cos a = (1 - t^2) / (1 + t^2),
+    sin a = 2 t / (1 + t^2), within a few units in the last place of numpy's sin and cos.
+    For a batch: numpy's tan is vectorized, a third of the time of its sin or of its cos.
+    (|t| stays below ~1e19 for every double, as no double is an odd multiple of pi/2.)"""
+    expressions = [e for _, e in program] + list(outputs)
+    found = set().union(*(e.atoms(sp.sin, sp.cos) for e in expressions))
+    pairs = [f.args[0] for f in found if isinstance(f, sp.cos) and sp.sin(f.args[0]) in found]
+    for k, angle in enumerate(sorted(pairs, key=sp.default_sort_key)):
+        t, tt, h, c, s = sp.symbols(f"_tan{k} _tan{k}_2 _den{k} _cos{k} _sin{k}")
+        steps = [(t, sp.tan(angle / 2)), (tt, t * t), (h, 1 / (1 + tt)), (c, (1 - tt) * h),
+                 (s, 2 * t * h)]
+        uses = {sp.sin(angle): s, sp.cos(angle): c}
+        first = next((i for i, (_, e) in enumerate(program) if e.has(*uses)), len(program))
+        program = program[:first] + steps + [(v, e.xreplace(uses)) for v, e in program[first:]]
+        outputs = [e.xreplace(uses) for e in outputs]
+    return _without_aliases(program, outputs)
 
 
 def _check_known(symbols, known) -> None:

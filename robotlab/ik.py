@@ -29,7 +29,7 @@ from functools import cache, cached_property, reduce
 import numpy as np
 import sympy as sp
 
-from .codegen import Hypot, Kernel, Largest, Smallest, Where, Wrap, clip
+from .codegen import Angle, Hypot, Kernel, Largest, Smallest, Where, Wrap, clip
 from .dls import IKResult, TrackedPath, solve_ik, track_path
 from .errors import UnreachableError
 from .exact import simplify_kinematic
@@ -44,6 +44,7 @@ __all__ = [
 ]
 
 BOUNDARY_TOL = 1e-12  # relative slack at the annulus' edges, for rounding in the target
+TINY = sp.Float(np.finfo(float).tiny)  # the smallest normal float, a divisor that is never 0
 
 
 def annulus_message(inner: float, outer: float, what: str = "frame 3") -> str:
@@ -128,9 +129,11 @@ def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
     sin2 = branch * 2 * half_sin * half_cos  # sin and cos of theta2, times a + b
     theta2 = Wrap(sp.atan2(sin2, to_inner - to_outer))
     # the elbow's angle subtracted by rotating (x, y) back by it: one atan2, not two
-    elbow_x, elbow_y = outer * to_inner + (L1 - L2) * to_outer, L2 * sin2
-    theta1 = Where(sp.Eq(x, 0) & sp.Eq(y, 0), 0,
-                   Wrap(sp.atan2(y * elbow_x - x * elbow_y, x * elbow_x + y * elbow_y)))
+    if L1 == L2:  # (the angle is theta2 / 2: the common factor 2 L1 half_cos >= 0 dropped)
+        elbow_x, elbow_y = half_cos, branch * half_sin
+    else:
+        elbow_x, elbow_y = outer * to_inner + (L1 - L2) * to_outer, L2 * sin2
+    theta1 = Angle(y * elbow_x - x * elbow_y, x * elbow_x + y * elbow_y)
     return theta1, theta2, r
 
 
@@ -197,8 +200,8 @@ def _band(quadratic, low, high, inside_low, inside_high):
 
     u1, u2, disc_high = roots(inside_high)  # sqrt(.) <= inside_high between u1 and u2
     v1, v2, _ = roots(inside_low)           # sqrt(.) >= inside_low outside (v1, v2)
-    first = (Largest(low, u1), Smallest(high, u2, v1))
-    second = (Largest(low, u1, v2), Smallest(high, u2))
+    first = (Largest(low, u1), Smallest(high, v1))  # (v1 <= -B / 2A <= u2: u2 is no bound)
+    second = (Largest(low, v2), Smallest(high, u2))  # (u1 <= -B / 2A <= v2)
     return [(*interval, (disc_high >= 0) & (interval[0] <= interval[1]))
             for interval in (first, second)]
 
@@ -231,8 +234,8 @@ class _Closed:
         self.limits = [j.limits or (-math.inf, math.inf) for j in arm.dh.joints]
         self.middle = [float(np.mean(j.limits)) if j.limits else 0.0 for j in arm.dh.joints[3:-1]]
         self.links = arm.dh.link_transforms()
-        self.at = dict(zip(("x3", "y3", "phi3", "xn", "yn", "psin", "ax", "ay", "D"),
-                           sp.symbols("x3 y3 phi3 xn yn psin ax ay D"), strict=True))
+        names = "x3 y3 phi3 xn yn cn sn psin ax ay D"
+        self.at = dict(zip(names.split(), sp.symbols(names), strict=True))
 
     def frame3_angles(self, x3, y3, phi3) -> list[sp.Expr]:
         """theta1, theta2, theta3 and r for frame 3 at (x3, y3) with x3 at angle phi3."""
@@ -277,8 +280,8 @@ class _Closed:
         xn, yn, c, s = _planar_entries(planar_pose(self.x, self.y, self.psi)
                                        * rigid_inverse(arm.tool))
         at = self.at
-        return [(at["xn"], xn), (at["yn"], yn), (at["psin"], angle_of(s, c)),
-                (at["D"], Hypot(at["xn"], at["yn"]))]
+        return [(at["xn"], xn), (at["yn"], yn), (at["cn"], c), (at["sn"], s),
+                (at["psin"], angle_of(s, c)), (at["D"], Hypot(at["xn"], at["yn"]))]
 
     @cached_property
     def seen_from_n(self) -> list[tuple[sp.Symbol, sp.Expr]]:
@@ -293,20 +296,45 @@ class _Closed:
         at = self.at
         return at["psin"] + sp.atan2(at["ay"], at["ax"]) - sp.atan2(at["yn"], at["xn"])
 
-    def policy_step(self) -> tuple[sp.Symbol, sp.Expr]:
-        """theta_n putting frame 3 at sqrt(L1^2 + L2^2) from the base (theta2 = +-90 deg), or
-        as close to it as the circle allows."""
+    def policy_steps(self) -> list[tuple[sp.Symbol, sp.Expr]]:
+        """Steps: theta_n putting frame 3 at sqrt(L1^2 + L2^2) from the base (theta2 = +-90
+        deg), or as close to it as the circle allows, and frame 3's x3, y3 there.
+
+        Frame 3 lies at rho from frame n; at distance r from the base where
+        r^2 = D^2 + rho^2 + 2 D rho k, k the cosine of the turn from frame n's direction
+        (xn, yn) / D to the direction e from frame n to frame 3. So e is (xn, yn) / D turned
+        by acos(k), (x3, y3) = (xn, yn) + rho e, and theta_n = psin + atan2(ay, ax) - angle(e),
+        all three angles summed as one complex product: no trigonometry but the last atan2
+        (the same joints as angles summed and wrapped, in a third of the time for a batch)."""
         at = self.at
-        rho2 = at["ax"]**2 + at["ay"]**2
-        num = self.L1**2 + self.L2**2 - at["D"]**2 - rho2
-        den = 2 * at["D"] * sp.sqrt(rho2)
-        k = Where(den > 0, clip(num / den, -1, 1), Where(num >= 0, 1, -1))
-        return self.arm.variables[-1], Wrap(self.circle_angle() - sp.acos(k))
+        ax, ay, xn, yn, D = at["ax"], at["ay"], at["xn"], at["yn"], at["D"]  # noqa: N806
+        rho2 = ax**2 + ay**2
+        rho = sp.sqrt(rho2)
+        num = self.L1**2 + self.L2**2 - D**2 - rho2
+        den = 2 * D * rho
+        cos_turn, sin_turn, lone, ex, ey = sp.symbols("cos_turn sin_turn lone ex ey")
+        # Where frame n is at the base or frame 3 on its axis (den = 0) any turn does: k is
+        # then +-1 or 0; at the base, frame n's direction is taken as x0 (lone = 1). No
+        # division by zero, as a guard would not keep it from one target's shared terms.
+        k = clip(num / Largest(den, TINY), -1, 1)
+        arm_x, arm_y = at["cn"] * ax - at["sn"] * ay, at["sn"] * ax + at["cn"] * ay
+        return [(cos_turn, k), (sin_turn, sp.sqrt((1 - cos_turn) * (1 + cos_turn))),
+                (lone, Where(D > 0, 0, 1)),
+                (ex, ((xn + lone) * cos_turn - yn * sin_turn) / (D + lone)),
+                (ey, (yn * cos_turn + (xn + lone) * sin_turn) / (D + lone)),
+                (at["x3"], xn + rho * ex), (at["y3"], yn + rho * ey),
+                (self.arm.variables[-1], Wrap(sp.atan2(arm_y * ex - arm_x * ey,
+                                                       arm_x * ex + arm_y * ey)))]
+
+    def frame3_angle_step(self) -> tuple[sp.Symbol, sp.Expr]:
+        """The step phi3 of frame3_of_tool (frame 3's angle for the tool pose and the joints
+        after frame 3)."""
+        return self.frame3_of_tool[-1]
 
     @cached_property
     def auto(self) -> Kernel:
         """(x, y, psi, joints between 3 and n, branch) -> theta1..3, theta_n, x3, y3, r3."""
-        steps = [*self.frame_n, *self.seen_from_n, self.policy_step(), *self.frame3_of_tool]
+        steps = [*self.frame_n, *self.seen_from_n, *self.policy_steps(), self.frame3_angle_step()]
         outputs = self.tool_outputs()
         return Kernel([sp.Matrix([[*outputs[:3], self.arm.variables[-1], *outputs[3:]]])],
                       [self.x, self.y, self.psi, *self.arm.variables[3:-1], self.branch], steps)
@@ -345,17 +373,28 @@ class _Closed:
         d, (A, B, C), (low, high) = self.stroke  # noqa: N806
         wanted, D = sp.Symbol("d_wanted"), self.at["D"]  # noqa: N806
         best = sp.sqrt(self.L1**2 + self.L2**2)
-        (s1, e1, ok1), (s2, e2, ok2) = _band((A, B, C), low, high, sp.Abs(D - best), D + best)
-        near1, near2 = (clip(wanted, s, e) for s, e in ((s1, e1), (s2, e2)))
-        vertex = clip(-B / (2 * A), low, high)
+        bands = _band((A, B, C), low, high, sp.Abs(D - best), D + best)
+        # The band on the vertex's side holds at most a stroke end when the vertex lies beyond
+        # that end, and the other band holds it too (for the report's arm, d4 >= 0 = vertex).
+        apex = -B / (2 * A)  # (a number: the d of the smallest rho)
+        if apex <= low:
+            bands = bands[1:]
+        elif apex >= high:
+            bands = bands[:1]
+        vertex = clip(apex, low, high)
 
         def rho2(v):
             return A * v**2 + B * v + C
 
         farthest = Where(rho2(low) >= rho2(high), low, high)
         nothing = Where(rho2(vertex) > (D + best)**2, vertex, farthest)
-        first = ok1 & (sp.Not(ok2) | (sp.Abs(near1 - wanted) <= sp.Abs(near2 - wanted)))
-        chosen = Where(first, near1, Where(ok2, near2, nothing))
+        (near1, ok1), *other = [(clip(wanted, start, end), ok) for start, end, ok in bands]
+        if other:  # the band whose nearest point is nearer wanted
+            (near2, ok2), = other
+            first = ok1 & (sp.Not(ok2) | (sp.Abs(near1 - wanted) <= sp.Abs(near2 - wanted)))
+            chosen = Where(first, near1, Where(ok2, near2, nothing))
+        else:
+            chosen = Where(ok1, near1, nothing)
         if keep_reaching:  # the policy's frame 3: at best from the base, or as near as it gets
             rho = sp.sqrt(rho2(wanted))
             # (best < L1 + L2: only the circle's nearest point |D - rho| can be too far)
@@ -365,7 +404,7 @@ class _Closed:
                                                                                 - self.slack)
             chosen = Where(reaches, wanted, chosen)
         steps = [*self.frame_n, (d, chosen),
-                 *self.seen_from_n, self.policy_step(), *self.frame3_of_tool]
+                 *self.seen_from_n, *self.policy_steps(), self.frame3_angle_step()]
         outputs = self.tool_outputs()
         return Kernel([sp.Matrix([[*outputs[:3], d, self.arm.variables[-1], *outputs[3:]]])],
                       [self.x, self.y, self.psi, wanted, self.branch], steps)
@@ -418,10 +457,10 @@ def _evaluate(kernel: Kernel, columns, one: bool) -> list:
     """The kernel's outputs: floats for ``one`` target (``columns`` floats), else arrays."""
     if one:
         return kernel.single(*columns)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         out = kernel.columns(*columns)
-    shape = np.broadcast_shapes(*(np.shape(c) for c in columns))
-    return [v if np.shape(v) == shape else np.broadcast_to(v, shape) for v in out]
+    shape = np.broadcast_shapes(*(getattr(c, "shape", ()) for c in columns))
+    return [v if getattr(v, "shape", None) == shape else np.broadcast_to(v, shape) for v in out]
 
 
 def _outside(r, closed: _Closed):
@@ -437,10 +476,10 @@ def _result(columns, one: bool) -> np.ndarray:
     """The joint columns side by side: (n,) for one target, (..., n) for a batch."""
     if one:
         return np.array(columns)
-    out = np.empty((*np.broadcast_shapes(*(np.shape(c) for c in columns)), len(columns)))
-    for k, column in enumerate(columns):
-        out[..., k] = column
-    return out
+    shapes = {getattr(c, "shape", ()) for c in columns}
+    if len(shapes) == 1:  # (stacked as rows: a quarter of the time of filling columns)
+        return np.moveaxis(np.array(columns, dtype=float), 0, -1)
+    return np.stack(np.broadcast_arrays(*columns), axis=-1)
 
 
 def _unreachable(x, y, r, closed: _Closed, what: str = "target") -> UnreachableError:
@@ -607,59 +646,57 @@ def ik_tool_auto(arm, x, y, psi, fixed=None, branch: int = 1, *,
     5.0
     """
     closed = _closed(arm)
-    kernel = closed.auto
+    closed.auto  # noqa: B018 - raises unless the arm has 4 joints or more, the last revolute
     _check_branch(branch)
     search = fixed is None and closed.search is not None
     if fixed is None:
         fixed = closed.middle
     m = arm.n - 4
     pose, row = plain_floats(x, y, psi), plain_row(fixed, m)
-    one = pose is not None and row is not None
-    if one:
+    if pose is not None and row is not None:
         if check_limits and not _within(closed.limits[3:-1], row):
             require_within_limits(arm, np.array(row), 3, "fixed")
-        fixed = row
-    else:
-        pose = broadcast_numbers(x=x, y=y, psi=psi)
-        if not search:  # (the middle of the limits, the search's start, needs no check)
-            values = _joints_after(arm, fixed, 3, "fixed", pose[0].shape, check_limits, m)
-            fixed = [values[..., k] for k in range(m)]
-    if search and not one:  # the policy, and the search where it misses, in one pass
-        *columns, _, _, r3 = _evaluate(closed.auto_searched, [*pose, *fixed, float(branch)],
-                                       one)
-    else:
-        theta1, theta2, theta3, last, _, _, r3 = _evaluate(kernel,
-                                                           [*pose, *fixed, float(branch)], one)
-        columns = [theta1, theta2, theta3, *fixed, last]
-    bad = _outside(r3, closed)
-    if one:
-        if search and bad:
-            *columns, _, _, r3 = _evaluate(closed.search, [*pose, columns[3], float(branch)],
-                                           True)
-            bad = _outside(r3, closed)
-        result = np.array(columns)
-    else:
-        result = _result(columns, one)
-        if search and bad.any():
-            r3 = _searched(closed, pose, float(branch), bad, result, r3)
-            bad = _outside(r3, closed)
-    if _any(bad):
+        return _auto_one(closed, [*pose, *row, float(branch)], search, check_limits)
+    pose = broadcast_numbers(x=x, y=y, psi=psi)
+    if not search:  # (the middle of the limits, the search's start, needs no check)
+        values = _joints_after(arm, fixed, 3, "fixed", pose[0].shape, check_limits, m)
+        fixed = [values[..., k] for k in range(m)]
+    return _auto_batch(closed, [*pose, *fixed, float(branch)], search, check_limits)
+
+
+def _auto_one(closed: _Closed, inputs: list[float], search: bool,
+              check_limits: bool) -> np.ndarray:
+    """ik_tool_auto for one pose: the policy, then (if it misses and ``search``) the stroke."""
+    theta1, theta2, theta3, last, _, _, r3 = closed.auto.single(*inputs)
+    fixed = inputs[3:-1]
+    columns = [theta1, theta2, theta3, *fixed, last]
+    if search and _outside(r3, closed):
+        *columns, _, _, r3 = closed.search.single(*inputs)
+    if _outside(r3, closed):
         raise _out_of_reach(closed, r3, searched=search)
-    if check_limits and not (one and _within(closed.limits, columns)):
-        require_within_limits(arm, result, 0,
-                              "the closed form's answer (solve_ik searches within the limits)")
+    if check_limits and not _within(closed.limits, columns):
+        require_within_limits(closed.arm, np.array(columns), 0, LIMITS_NOTE)
+    return np.array(columns)
+
+
+def _auto_batch(closed: _Closed, inputs: list, search: bool, check_limits: bool) -> np.ndarray:
+    """ik_tool_auto for a batch in one pass: with ``search``, the policy where it reaches and
+    the stroke searched elsewhere (which poses the policy misses follows from frame n's
+    distance alone, before any joint is solved)."""
+    if search:
+        *columns, _, _, r3 = _evaluate(closed.auto_searched, inputs, False)
+    else:
+        theta1, theta2, theta3, last, _, _, r3 = _evaluate(closed.auto, inputs, False)
+        columns = [theta1, theta2, theta3, *inputs[3:-1], last]
+    if _outside(r3, closed).any():
+        raise _out_of_reach(closed, r3, searched=search)
+    result = _result(columns, False)
+    if check_limits:
+        require_within_limits(closed.arm, result, 0, LIMITS_NOTE)
     return result
 
 
-def _searched(closed: _Closed, pose, branch: float, bad, result, r3) -> np.ndarray:
-    """The search over the stroke for the poses ``bad`` of a batch (those only): their joints
-    written into ``result`` (..., 5); frame 3's distance from the base, those replaced."""
-    inputs = [np.broadcast_to(v, bad.shape)[bad] for v in (*pose, result[..., 3])]
-    *joints, _, _, found = _evaluate(closed.search, [*inputs, branch], False)
-    result[bad] = np.stack(joints, axis=-1)
-    r3 = np.array(r3, dtype=float)
-    r3[bad] = found
-    return r3
+LIMITS_NOTE = "the closed form's answer (solve_ik searches within the limits)"
 
 
 def _out_of_reach(closed: _Closed, r3, searched: bool) -> UnreachableError:

@@ -220,6 +220,8 @@ def broadcast_numbers(**named) -> list[np.ndarray]:
     [(2,), (2,)]
     """
     arrays = [float_array(value, name) for name, value in named.items()]
+    if len({a.shape for a in arrays}) == 1:
+        return arrays
     try:
         return np.broadcast_arrays(*arrays)
     except ValueError:

@@ -144,3 +144,38 @@ def test_a_batch_with_poses_the_policy_misses_agrees_with_one_call_per_pose(bran
     assert np.sum(batch[:, 3] != 2.5) >= 5  # the search was needed
     regular = np.abs(np.sin(batch[:, 1])) > 1e-3
     np.testing.assert_allclose(batch[regular], singles[regular], atol=1e-12)
+
+
+OTHER_ARMS = [rl.report_arm(L2=6.0), rl.report_arm(L1=5.0, L2=9.0, L4=3.0, L5=2.0)]
+
+
+@pytest.mark.parametrize("arm", OTHER_ARMS, ids=["L2=6", "L1=5,L2=9,L4=3,L5=2"])
+@given(st.lists(postures, min_size=1, max_size=10), st.sampled_from([1, -1]))
+def test_arms_with_unequal_links_solve_every_reachable_pose_one_and_batch(arm, qs, branch):
+    """Links of unequal length (frame 3's reach an annulus, theta1 by the general elbow
+    formula): FK of every answer is the pose, one target and a batch alike."""
+    Q = np.array(qs)
+    T = arm.fk(Q)
+    x, y, psi = T[:, 0, 3], T[:, 1, 3], ik.planar_angle(T)
+    batch = arm.ik_tool_auto(x, y, psi, branch=branch)
+    singles = np.array([arm.ik_tool_auto(*map(float, p), branch=branch)
+                        for p in zip(x, y, psi, strict=True)])
+    for q in (batch, singles):
+        np.testing.assert_allclose(arm.fk(q), T, atol=1e-7)
+        assert np.all((q[..., 3] >= 0) & (q[..., 3] <= 5)), q
+
+
+@pytest.mark.parametrize("psi", [0.0, np.pi, -np.pi / 2, 0.7])
+def test_frame_5_at_the_base_is_solved_as_any_other_pose(psi):
+    """The tool 4 from the base pointing away from it puts frame 5 at the base (D = 0): every
+    theta5 turns frame 3 about the base, none is singled out, and the answer still reaches the
+    pose with frame 3 at sqrt(5^2 + 2.5^2) from the base. (psi = 0 and pi make D exactly 0
+    in the batch too.)"""
+    x, y = 4 * np.cos(psi), 4 * np.sin(psi)
+    target = ik.planar_target(x, y, psi)
+    for q in (ARM.ik_tool_auto(x, y, psi), ARM.ik_tool_auto(np.array([x, x]), np.array([y, y]),
+                                                           np.array([psi, psi]))[0]):
+        assert_reaches(q, target, atol=1e-12)
+        assert q[3] == 2.5
+        np.testing.assert_allclose(np.hypot(*ARM.frames(q)[3, :2, 3]), np.hypot(5, 2.5),
+                                   atol=1e-12)
