@@ -305,7 +305,7 @@ class _Closed:
         (xn, yn) / D to the direction e from frame n to frame 3. So e is (xn, yn) / D turned
         by acos(k), (x3, y3) = (xn, yn) + rho e, and theta_n = psin + atan2(ay, ax) - angle(e),
         all three angles summed as one complex product: no trigonometry but the last atan2
-        (the same joints as angles summed and wrapped, in a third of the time for a batch)."""
+        (the same joints as angles summed and wrapped, in less than half the time for a batch)."""
         at = self.at
         ax, ay, xn, yn, D = at["ax"], at["ay"], at["xn"], at["yn"], at["D"]  # noqa: N806
         rho2 = ax**2 + ay**2
