@@ -98,6 +98,10 @@ class Peer:
                  rtb.PrismaticMDH(alpha=np.pi / 2, a=0, theta=np.pi, qlim=[0, 5]),
                  rtb.RevoluteMDH(alpha=np.pi / 2, a=5)]
         self.robot = rtb.DHRobot(links, tool=SE3(4, 0, 0), name="report arm")
+        # Its fastest forms, compiled: the arm as an elementary-transform sequence, whose eval
+        # and jacob0 return arrays as robotlab's fk and jacobian do (DHRobot.fkine builds an
+        # SE3 object in Python, 5-20 times slower).
+        self.ets = self.robot.ets()
 
     def available(self) -> bool:
         return self.robot is not None
@@ -224,12 +228,15 @@ def rows_for(repeat: int, notebooks: bool, browser: bool = False) -> list[dict]:
                      "rtb_seconds": other, "target_seconds": target,
                      "met": None if target is None else seconds <= target, "note": note})
 
+    if peer.available():  # the same answers first
+        np.testing.assert_allclose(peer.ets.eval(Q), arm.fk(Q), atol=1e-9)
+        np.testing.assert_allclose(peer.ets.jacob0(q), arm.jacobian(q), atol=1e-9)
     add("fk, one configuration", lambda: arm.fk(q), lambda: numpy_loop_fk(Q[:1]),
-        peer_fn=lambda: peer.robot.fkine(q), target=10e-6)
+        peer_fn=lambda: peer.ets.eval(q), target=10e-6)
     add("fk, 2501 samples (report program)", lambda: arm.fk(Q), lambda: numpy_loop_fk(Q),
-        peer_fn=lambda: peer.robot.fkine(Q), target=0.3e-3)
+        peer_fn=lambda: peer.ets.eval(Q), target=0.3e-3)
     add("jacobian, one configuration", lambda: arm.jacobian(q),
-        peer_fn=lambda: peer.robot.jacob0(q))
+        peer_fn=lambda: peer.ets.jacob0(q))
     add("ik_frame3, 2001-sample rectangle", lambda: arm.ik_frame3(xy[:, 0], xy[:, 1], 0.0),
         lambda: numpy_loop_ik(xy), target=0.3e-3)
     add("ik_frame3, one target", lambda: arm.ik_frame3(3.0, 4.0, 0.0),
