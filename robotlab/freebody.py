@@ -27,6 +27,10 @@ from . import plotting
 from .arm import SerialArm
 from .statics import LinkMasses, static_loads
 
+# The wrenches at the link's two ends (gravity orange): neither the link's blue nor the tool's
+# reddish purple.
+WRENCH_COLORS = (plotting.PALETTE[1], plotting.PALETTE[5])
+
 
 @dataclass(frozen=True)
 class Wrench:
@@ -128,7 +132,7 @@ def draw_free_body(arm: SerialArm, q, link: int, force=(0, 0, 0), moment=(0, 0, 
     strongest = max(abs(w.moment[2]) for w in acting) or 1.0
     shown = [origins[link, :2][None, :], end[None, :2]]  # the view holds the link, its loads
     for k, w in enumerate(acting):
-        color = plotting.PALETTE[4] if w.by == "gravity" else plotting.PALETTE[1 + 2 * k]
+        color = plotting.PALETTE[4] if w.by == "gravity" else WRENCH_COLORS[k % 2]
         tip = w.point[:2] + scale * w.force[:2]
         size = np.linalg.norm(w.force[:2])
         name = _symbol(link, w, arm.n)

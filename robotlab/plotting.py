@@ -29,7 +29,8 @@ LENGTH_UNIT = "m"  # the report labels d4 in metres (section 2.4)
 PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442",
            "#000000")
 X_AXIS_COLOR, Y_AXIS_COLOR = PALETTE[1], PALETTE[2]
-LINK_COLOR, JOINT_COLOR, SLIDE_COLOR, TOOL_COLOR = "#1f4e79", "white", "#c55a11", "#2e7d32"
+# (the tool reddish purple: a green tool beside the frames' bluish-green y axes read as one)
+LINK_COLOR, JOINT_COLOR, SLIDE_COLOR, TOOL_COLOR = "#1f4e79", "white", "#c55a11", PALETTE[3]
 GRID_ALPHA = 0.3
 # a tool path: the whole of it thin grey dashed, the part travelled so far in the tool's colour
 PATH_AHEAD = {"color": "0.6", "lw": 1, "ls": "--"}
