@@ -430,8 +430,10 @@ class _Closed:
         den = 2 * at["D"] * sp.sqrt(rho2)
         outer, inner = self.outer, self.inner
         inside = (inner**2 <= rho2) & (rho2 <= outer**2)
-        k_out = (outer**2 - at["D"]**2 - rho2) / den
-        k_in = (inner**2 - at["D"]**2 - rho2) / den
+        # (divided by max(den, tiny): where den = 0 the conditions below choose, and one
+        # input's code evaluates the shared 1 / den whatever the condition says)
+        k_out = (outer**2 - at["D"]**2 - rho2) / Largest(den, TINY)
+        k_in = (inner**2 - at["D"]**2 - rho2) / Largest(den, TINY)
         s_low = Where(den > 0, sp.acos(clip(k_out, -1, 1)), 0)
         s_high = Where(den > 0, sp.acos(clip(k_in, -1, 1)), sp.pi)
         tangent = 1 + BOUNDARY_TOL  # a circle touching the annulus, to rounding, still counts

@@ -179,3 +179,18 @@ def test_frame_5_at_the_base_is_solved_as_any_other_pose(psi):
         assert q[3] == 2.5
         np.testing.assert_allclose(np.hypot(*ARM.frames(q)[3, :2, 3]), np.hypot(5, 2.5),
                                    atol=1e-12)
+
+
+def test_the_solution_set_with_frame_5_at_the_base_is_every_theta5():
+    """D = 0: frame 3 circles the base at rho = sqrt(25 + d4^2) <= 16 whatever theta5 is, so
+    each d4 of the stroke keeps the whole circle of theta5 (once a ZeroDivisionError: one
+    input's code divided by D rho before looking at the guard)."""
+    solutions = ik.tool_solutions(ARM, 4.0, 0.0, 0.0)
+    assert solutions.intervals == ((0.0, 5.0),)
+    for d in (0.0, 2.5, 5.0):
+        (start, end), = solutions.theta_intervals(d)
+        assert end - start == pytest.approx(2 * np.pi)
+        for theta in np.linspace(start, end, 7):
+            for branch in solutions.branches:
+                assert_reaches(solutions.joints(d, theta, branch), ik.planar_target(4.0, 0, 0),
+                               atol=1e-12)
