@@ -177,7 +177,9 @@ class Wrap(sp.Function):
     def _numpycode(self, printer) -> str:
         if isinstance(self.args[0], sp.atan2):
             return _atan2_code(*self.args[0].args, printer)
-        return f"wrap_batch({printer._print(self.args[0])})"
+        if isinstance(printer, BatchPrinter):
+            return f"wrap_batch({printer._print(self.args[0])})"
+        return f"(numpy.pi - numpy.mod(numpy.pi - ({printer._print(self.args[0])}), 2*numpy.pi))"
 
 
 class Angle(sp.Function):
@@ -191,7 +193,9 @@ class Angle(sp.Function):
 
     @classmethod
     def eval(cls, y, x):
-        return sp.atan2(y, x) if y.is_number and x.is_number and (x != 0 or y != 0) else None
+        if y.is_zero and x.is_zero:
+            return sp.S.Zero
+        return sp.atan2(y, x) if y.is_number and x.is_number else None
 
     def _pythoncode(self, printer) -> str:
         return _atan2_code(*self.args, printer, plus_zero=True)
@@ -204,10 +208,14 @@ def _atan2_code(y, x, printer, plus_zero: bool = False) -> str:
     """Wrap(atan2(y, x)) as atan2 with its -pi made +pi: atan2 is in [-pi, pi] already, and
     gives -pi for y = -0.0 or a y < 0 within rounding of the negative x axis. Two to five
     times cheaper than the wrap. For one input, Python's conditional expression (on a name
-    bound by :=, used at once, so nested uses cannot clash); for a batch, :func:`atan2_batch`."""
+    bound by :=, used at once, so nested uses cannot clash); for a batch, :func:`atan2_batch`;
+    for any other numpy printer (sympy's lambdify) an expression that needs no name of ours."""
     y, x = (printer._print(v) + (" + 0.0" if plus_zero else "") for v in (y, x))
-    if isinstance(printer, NumPyPrinter):
+    if isinstance(printer, BatchPrinter):
         return f"atan2_batch({y}, {x})"
+    if isinstance(printer, NumPyPrinter):  # (sympy's lambdify: no names of ours at hand)
+        return (f"(lambda a: numpy.where(a == -numpy.pi, numpy.pi, a))"
+                f"(numpy.arctan2({y}, {x}))")
     pi = printer._print(sp.pi)
     return f"({pi} if (_angle := {printer._module_format('math.atan2')}({y}, {x})) == -{pi} " \
            "else _angle)"
@@ -403,7 +411,8 @@ def _without_aliases(program, outputs):
 def _from_half_tangents(program, outputs):
     """The program with each sine and cosine of one argument, where it needs both, taken from
     one tangent of the half angle: t = tan(a / 2), cos a = (1 - t^2) / (1 + t^2),
-    sin a = 2 t / (1 + t^2), within a few units in the last place of numpy's sin and cos.
+    sin a = 2 t / (1 + t^2), within 2.2e-16 of numpy's sin and cos (absolute: a cosine near
+    +-pi/2 keeps its absolute, not its relative accuracy; lengths times them make positions).
     For a batch: numpy's tan is vectorized, a third of the time of its sin or of its cos.
     (|t| stays below ~1e19 for every double, as no double is an odd multiple of pi/2.)"""
     expressions = [e for _, e in program] + list(outputs)

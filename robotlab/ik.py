@@ -44,7 +44,11 @@ __all__ = [
 ]
 
 BOUNDARY_TOL = 1e-12  # relative slack at the annulus' edges, for rounding in the target
-TINY = sp.Float(np.finfo(float).tiny)  # the smallest normal float, a divisor that is never 0
+TINY = sp.Float(1e-300)  # a divisor that is never 0, far below any product of lengths
+# Frame n nearer the base than this (in metres) counts as at the base: below it xn^2 + yn^2 is
+# subnormal or zero and its square root loses digits (and 1 / D overflows near 1e-308); there
+# every theta_n reaches the pose to within that distance.
+AT_BASE = 1e-150
 
 
 def annulus_message(inner: float, outer: float, what: str = "frame 3") -> str:
@@ -90,7 +94,12 @@ def planar_links(arm) -> tuple[float, float]:
     if not planar or arm.parameters:
         raise ValueError(f"{arm.name}: ik_frame3 needs joints 1-3 to be a planar RRR chain "
                          "(modified DH, alpha = d = 0, a0 = 0) with numeric lengths")
-    return float(rows[1].a), float(rows[2].a)
+    L1, L2 = float(rows[1].a), float(rows[2].a)  # noqa: N806
+    if not (L1 > 0 and L2 > 0):
+        raise ValueError(f"{arm.name}: the closed form needs links of positive length, got "
+                         f"L1 = {L1:g}, L2 = {L2:g} (a zero link leaves theta2 free or "
+                         "undefined); solve_ik solves such an arm numerically")
+    return L1, L2
 
 
 
@@ -314,12 +323,13 @@ class _Closed:
         den = 2 * D * rho
         cos_turn, sin_turn, lone, ex, ey = sp.symbols("cos_turn sin_turn lone ex ey")
         # Where frame n is at the base or frame 3 on its axis (den = 0) any turn does: k is
-        # then +-1 or 0; at the base, frame n's direction is taken as x0 (lone = 1). No
-        # division by zero, as a guard would not keep it from one target's shared terms.
+        # then +-1 or 0; at the base (D <= AT_BASE), frame n's direction is taken as x0
+        # (lone = 1). No division by zero, as a guard would not keep it from one target's
+        # shared terms.
         k = clip(num / Largest(den, TINY), -1, 1)
         arm_x, arm_y = at["cn"] * ax - at["sn"] * ay, at["sn"] * ax + at["cn"] * ay
         return [(cos_turn, k), (sin_turn, sp.sqrt((1 - cos_turn) * (1 + cos_turn))),
-                (lone, Where(D > 0, 0, 1)),
+                (lone, Where(D > AT_BASE, 0, 1)),
                 (ex, ((xn + lone) * cos_turn - yn * sin_turn) / (D + lone)),
                 (ey, (yn * cos_turn + (xn + lone) * sin_turn) / (D + lone)),
                 (at["x3"], xn + rho * ex), (at["y3"], yn + rho * ey),
@@ -466,8 +476,10 @@ def _evaluate(kernel: Kernel, columns, one: bool) -> list:
 
 
 def _outside(r, closed: _Closed):
-    """True where frame 3 at distance r from the base is out of reach (floats or arrays)."""
-    return (r > closed.outer + closed.slack) | (r < closed.inner - closed.slack)
+    """True where frame 3 at distance r from the base is out of reach (floats or arrays); a
+    NaN (a target so far out that its squares overflow) too."""
+    inside = (r <= closed.outer + closed.slack) & (r >= closed.inner - closed.slack)
+    return not inside if type(inside) is bool else ~inside
 
 
 def _any(mask) -> bool:
@@ -718,9 +730,13 @@ def _out_of_reach(closed: _Closed, r3, searched: bool) -> UnreachableError:
     if r3.ndim:
         first = tuple(int(i) for i in np.argwhere(bad)[0])
         where, r3 = f" ({int(bad.sum())} of {bad.size} poses; first at index {first})", r3[first]
-    side = "nearer to" if r3 > closed.outer else "farther from"
-    text = distance_text(r3, closed.inner, closed.outer)
-    return UnreachableError(f"{over}{where}, frame 3 comes no {side} the base than {text}; "
+    if math.isfinite(r3):
+        side = "nearer to" if r3 > closed.outer else "farther from"
+        text = distance_text(r3, closed.inner, closed.outer)
+        came = f"frame 3 comes no {side} the base than {text}"
+    else:
+        came = "the pose is too far out to compute (a coordinate beyond about 1e154)"
+    return UnreachableError(f"{over}{where}, {came}; "
                             + annulus_message(closed.inner, closed.outer) + ("; see .mask"
                                                                              if where else ""),
                             mask=bad, distance=None)

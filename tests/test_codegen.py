@@ -4,6 +4,7 @@ and cosines from half-angle tangents, the signless atan2, the simplifications of
 import math
 
 import numpy as np
+import pytest
 import sympy as sp
 from hypothesis import example, given
 from hypothesis import strategies as st
@@ -67,3 +68,19 @@ def test_largest_drops_a_zero_beside_a_nonnegative_argument():
     assert Largest(sp.Float(0.0), sp.sqrt(Largest(X, 0))) == sp.sqrt(Largest(X, 0))
     assert Largest(Largest(X, 0), 0) == Largest(X, 0)
     assert Largest(X, 0).is_nonnegative and Largest(X, Y).is_nonnegative is None
+
+
+def test_the_2r_closed_form_lambdifies_with_numpy_and_is_zero_at_the_origin():
+    """planar_2r_expressions is public sympy: sympy's own lambdify (numpy) evaluates it without
+    robotlab's kernel names, as the kernels do; theta1 at the origin is the number 0."""
+    from robotlab import ik, report_arm
+
+    x, y = sp.symbols("x y", real=True)
+    theta1, theta2, _ = ik.planar_2r_expressions(x, y, 1, 8, 8)
+    rng = np.random.default_rng(4)
+    px, py = rng.uniform(-11, 11, (2, 50))
+    numbers = sp.lambdify((x, y), [theta1, theta2], "numpy")(px, py)
+    np.testing.assert_allclose(np.c_[numbers].T, report_arm().ik_frame3(px, py, 0.0)[:, :2],
+                               atol=1e-12)
+    assert theta1.subs({x: 0, y: 0}) == 0
+    assert sp.lambdify(x, Wrap(x), "numpy")(np.array([4.0])) == pytest.approx(4 - 2 * np.pi)

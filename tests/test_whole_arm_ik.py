@@ -194,3 +194,30 @@ def test_the_solution_set_with_frame_5_at_the_base_is_every_theta5():
             for branch in solutions.branches:
                 assert_reaches(solutions.joints(d, theta, branch), ik.planar_target(4.0, 0, 0),
                                atol=1e-12)
+
+
+@pytest.mark.parametrize("y", [1e-158, 1e-161, 2e-162, 1e-310, 5e-324])
+def test_frame_5_a_hair_from_the_base_is_solved_one_target_and_batch(y):
+    """Frame 5 at (0, y) with y tiny: xn^2 + yn^2 is subnormal (the batch's distance lost its
+    digits: the answer missed by up to 0.56 m) or 1 / D overflows (one target raised). Below
+    1e-150 m frame 5 counts as at the base, where every theta5 reaches the pose."""
+    target = ik.planar_target(4.0, y, 0.0)
+    assert_reaches(ARM.ik_tool_auto(4.0, y, 0.0), target, atol=1e-12)
+    assert_reaches(ARM.ik_tool_auto(np.array([4.0]), np.array([y]), np.array([0.0]))[0], target,
+                   atol=1e-12)
+
+
+def test_a_pose_too_far_out_to_square_is_refused_not_nan():
+    """A coordinate of 1e200 overflows the batch's squares (NaN joints were returned for it);
+    now refused like any other pose out of reach, the other poses' fate unchanged."""
+    with pytest.raises(rl.UnreachableError, match=r"1 of 2 poses; first at index \(0,\)\), the "
+                                                  r"pose is too far out to compute") as info:
+        ARM.ik_tool_auto(np.array([1e200, 10.0]), np.array([0.0, 5.0]), np.array([0.0, 0.3]))
+    assert info.value.mask.tolist() == [True, False]
+    with pytest.raises(rl.UnreachableError, match="no nearer to the base than 1e"):
+        ARM.ik_tool_auto(1e200, 0.0, 0.0)
+
+
+def test_a_link_of_zero_length_is_refused_by_the_closed_form():
+    with pytest.raises(ValueError, match=r"links of positive length, got L1 = 8, L2 = 0.*solve_ik"):
+        rl.report_arm(L2=0).ik_frame3(0.0, 8.0, 0.0)
