@@ -128,7 +128,7 @@ class Kernel:
         program, reduced = _from_half_tangents(program, reduced)
         return _compile(_source(inputs, program, reduced, BatchPrinter()),
                         {"numpy": np, "functools": functools, "wrap_batch": wrap_batch,
-                         "atan2_batch": atan2_batch})
+                         "up_to_pi": up_to_pi})
 
     def inline(self, inputs: Sequence[str], outputs: Sequence[str], indent: str) -> list[str]:
         """The one-input evaluator as lines of Python to paste into generated code: the inputs
@@ -159,8 +159,10 @@ class Kernel:
 
 
 class Wrap(sp.Function):
-    """An angle wrapped to (-pi, pi], as pi - ((pi - a) mod 2 pi): no branch, so one formula
-    serves one target and a batch. Printed for Python's ``math`` and for numpy."""
+    """An angle wrapped to (-pi, pi], as pi - ((pi - a) mod 2 pi), a result of -pi (the mod
+    rounded up to 2 pi, for a a hair above pi) made +pi: no branch on the input, so one
+    formula serves one target and a batch. Printed for Python's ``math`` and for numpy; of
+    an atan2, atan2 itself (in [-pi, pi] already; two to five times cheaper than the wrap)."""
 
     @classmethod
     def eval(cls, angle):
@@ -172,14 +174,16 @@ class Wrap(sp.Function):
         if isinstance(self.args[0], sp.atan2):
             return _atan2_code(*self.args[0].args, printer)
         pi, tau = printer._print(sp.pi), printer._print(2 * sp.pi)
-        return f"({pi} - ({pi} - ({printer._print(self.args[0])})) % ({tau}))"
+        return _up_to_pi_code(f"{pi} - ({pi} - ({printer._print(self.args[0])})) % ({tau})",
+                              printer)
 
     def _numpycode(self, printer) -> str:
         if isinstance(self.args[0], sp.atan2):
             return _atan2_code(*self.args[0].args, printer)
         if isinstance(printer, BatchPrinter):
             return f"wrap_batch({printer._print(self.args[0])})"
-        return f"(numpy.pi - numpy.mod(numpy.pi - ({printer._print(self.args[0])}), 2*numpy.pi))"
+        return _up_to_pi_code(f"numpy.pi - numpy.mod(numpy.pi - ({printer._print(self.args[0])}),"
+                              " 2*numpy.pi)", printer)
 
 
 class Angle(sp.Function):
@@ -205,29 +209,33 @@ class Angle(sp.Function):
 
 
 def _atan2_code(y, x, printer, plus_zero: bool = False) -> str:
-    """Wrap(atan2(y, x)) as atan2 with its -pi made +pi: atan2 is in [-pi, pi] already, and
-    gives -pi for y = -0.0 or a y < 0 within rounding of the negative x axis. Two to five
-    times cheaper than the wrap. For one input, Python's conditional expression (on a name
-    bound by :=, used at once, so nested uses cannot clash); for a batch, :func:`atan2_batch`;
-    for any other numpy printer (sympy's lambdify) an expression that needs no name of ours."""
+    """atan2 with its -pi made +pi (atan2 gives -pi for y = -0.0 or a y < 0 within rounding
+    of the negative x axis)."""
     y, x = (printer._print(v) + (" + 0.0" if plus_zero else "") for v in (y, x))
+    function = "numpy.arctan2" if isinstance(printer, NumPyPrinter) else "math.atan2"
+    return _up_to_pi_code(f"{printer._module_format(function)}({y}, {x})", printer)
+
+
+def _up_to_pi_code(code: str, printer) -> str:
+    """``code``, an angle in [-pi, pi], with -pi made +pi: for one input Python's conditional
+    expression (on a name bound by :=, used at once, so nested uses cannot clash), for a
+    batch :func:`up_to_pi`, for any other numpy printer (sympy's lambdify) an expression that
+    needs no name of ours."""
     if isinstance(printer, BatchPrinter):
-        return f"atan2_batch({y}, {x})"
-    if isinstance(printer, NumPyPrinter):  # (sympy's lambdify: no names of ours at hand)
-        return (f"(lambda a: numpy.where(a == -numpy.pi, numpy.pi, a))"
-                f"(numpy.arctan2({y}, {x}))")
+        return f"up_to_pi({code})"
+    if isinstance(printer, NumPyPrinter):
+        return f"(lambda a: numpy.where(a == -numpy.pi, numpy.pi, a))({code})"
     pi = printer._print(sp.pi)
-    return f"({pi} if (_angle := {printer._module_format('math.atan2')}({y}, {x})) == -{pi} " \
-           "else _angle)"
+    return f"({pi} if (_angle := {code}) == -{pi} else _angle)"
 
 
-def atan2_batch(y, x) -> np.ndarray:
-    """numpy.arctan2 in (-pi, pi]: its -pi made +pi (in place, a third of a where's time).
+def up_to_pi(angle):
+    """Angles in [-pi, pi] with -pi made +pi, in place for an array (a third of a where's
+    time).
 
-    >>> atan2_batch(np.array([-0.0, -1e-300]), -1.0).tolist()
+    >>> up_to_pi(np.arctan2(np.array([-0.0, -1e-300]), -1.0)).tolist()
     [3.141592653589793, 3.141592653589793]
     """
-    angle = np.arctan2(y, x)
     if np.ndim(angle):
         np.copyto(angle, np.pi, where=angle == -np.pi)
         return angle
@@ -236,13 +244,13 @@ def atan2_batch(y, x) -> np.ndarray:
 
 def wrap_batch(angle: np.ndarray) -> np.ndarray:
     """:class:`Wrap` over a batch: pi - ((pi - a) mod 2 pi), the mod as C's fmod made
-    non-negative (the same numbers as numpy.mod, in two thirds of its time).
+    non-negative (the same numbers as numpy.mod, in two thirds of its time), -pi made +pi.
 
-    >>> wrap_batch(np.array([np.pi, -np.pi, 4.0])).round(6).tolist()
-    [3.141593, 3.141593, -2.283185]
+    >>> wrap_batch(np.array([np.pi, -np.pi, 4.0, np.nextafter(np.pi, 4)])).round(6).tolist()
+    [3.141593, 3.141593, -2.283185, 3.141593]
     """
     rest = np.fmod(np.pi - angle, 2 * np.pi)
-    return np.pi - np.where(rest < 0, rest + 2 * np.pi, rest)
+    return up_to_pi(np.pi - np.where(rest < 0, rest + 2 * np.pi, rest))
 
 
 class Where(sp.Function):

@@ -4,7 +4,7 @@ describes; every answer checked by forward kinematics."""
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import robotlab as rl
@@ -173,11 +173,16 @@ def test_one_plain_target_and_an_array_give_the_same_answer():
 
 
 @given(st.lists(st.floats(-1e6, 1e6, allow_nan=False), min_size=1, max_size=50))
+@example([np.nextafter(np.pi, 4), np.nextafter(-np.pi, -4), 3 * np.pi, -np.pi, np.pi])
 def test_the_batch_wrap_is_numpy_s_mod_and_the_one_input_wrap(angles):
     """codegen's Wrap: fmod made non-negative over a batch, Python's % for one input, both
-    pi - ((pi - a) mod 2 pi) to the last digit."""
+    pi - ((pi - a) mod 2 pi) to the last digit, but -pi (the mod rounded up to 2 pi) made pi:
+    always in (-pi, pi]."""
     a = np.array(angles)
-    np.testing.assert_array_equal(wrap_batch(a), np.pi - np.mod(np.pi - a, 2 * np.pi))
+    expected = np.pi - np.mod(np.pi - a, 2 * np.pi)
+    expected[expected == -np.pi] = np.pi
+    np.testing.assert_array_equal(wrap_batch(a), expected)
+    assert np.all((-np.pi < expected) & (expected <= np.pi))
     x = sp.Symbol("x")
     kernel = Kernel([sp.Matrix([[Wrap(x)]])], [x])
     np.testing.assert_array_equal([kernel.single(v)[0] for v in angles], wrap_batch(a))

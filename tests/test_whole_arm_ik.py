@@ -23,6 +23,15 @@ def pose_of(q):
     return T, (float(T[0, 3]), float(T[1, 3]), float(ik.planar_angle(T)))
 
 
+def assert_same_joints(a, b, atol=1e-12):
+    """Joint values equal to ``atol``, angles as angles: theta = pi and theta = -pi (a hair to
+    either side of the cut, as rounding decides) are one posture."""
+    difference = np.asarray(a) - np.asarray(b)
+    angles = [k for k, kind in enumerate(ARM.dh.kinds[:difference.shape[-1]]) if kind == "R"]
+    difference[..., angles] = ik.wrap(difference[..., angles])
+    np.testing.assert_allclose(difference, 0, atol=atol)
+
+
 def assert_reaches(q, T, atol=1e-9):
     np.testing.assert_allclose(ARM.fk(q), T, atol=atol)
     assert np.all((q[..., 3] >= 0) & (q[..., 3] <= 5)), q
@@ -47,11 +56,11 @@ def test_one_target_and_a_batch_agree(qs):
     assert_reaches(singles, T, atol=1e-7)
     # Equal to rounding, away from the stretched elbow (where sqrt(rounding) shows).
     regular = np.abs(np.sin(batch[:, 1])) > 1e-3
-    np.testing.assert_allclose(batch[regular], singles[regular], atol=1e-12)
+    assert_same_joints(batch[regular], singles[regular])
     frame3 = ARM.ik_frame3(np.c_[ik.frame3_pose(ARM, Q)], branch=-1)
     single3 = np.array([ARM.ik_frame3(*map(float, p), branch=-1) for p in ik.frame3_pose(ARM, Q)])
     regular = np.abs(np.sin(frame3[:, 1])) > 1e-3
-    np.testing.assert_allclose(frame3[regular], single3[regular], atol=1e-12)
+    assert_same_joints(frame3[regular], single3[regular])
 
 
 def test_the_policy_keeps_mid_stroke_where_it_reaches():
@@ -143,7 +152,7 @@ def test_a_batch_with_poses_the_policy_misses_agrees_with_one_call_per_pose(bran
     assert_reaches(batch, T, atol=1e-7)
     assert np.sum(batch[:, 3] != 2.5) >= 5  # the search was needed
     regular = np.abs(np.sin(batch[:, 1])) > 1e-3
-    np.testing.assert_allclose(batch[regular], singles[regular], atol=1e-12)
+    assert_same_joints(batch[regular], singles[regular])
 
 
 OTHER_ARMS = [rl.report_arm(L2=6.0), rl.report_arm(L1=5.0, L2=9.0, L4=3.0, L5=2.0)]
