@@ -827,7 +827,11 @@ def tool_solutions(arm, x, y, psi) -> ToolSolutions:
                          "planar RRR start, one limited slide, a last revolute joint")
     pose = plain_floats(x, y, psi)
     if pose is None:
-        pose = [float(v) for v in broadcast_numbers(x=x, y=y, psi=psi)]
+        values = broadcast_numbers(x=x, y=y, psi=psi)
+        if values[0].ndim:
+            raise ValueError(f"tool_solutions takes one pose: x, y, psi as numbers, got shape "
+                             f"{values[0].shape}; call it once per pose")
+        pose = [float(v) for v in values]
     s1, e1, ok1, s2, e2, ok2 = closed.intervals.single(*pose)
     found = [(s, e) for s, e, ok in ((s1, e1, ok1), (s2, e2, ok2)) if ok]
     if len(found) == 2 and found[0][1] >= found[1][0]:

@@ -120,9 +120,12 @@ def test_the_solution_set_is_empty_exactly_when_ik_tool_auto_raises(direction, p
             ARM.ik_tool_auto(x, y, psi)
 
 
-def test_tool_solutions_needs_an_arm_like_the_report_s():
+def test_tool_solutions_needs_an_arm_like_the_report_s_and_one_pose():
     with pytest.raises(ValueError, match="one limited slide"):
         ik.tool_solutions(rl.planar_3r(), 1.0, 1.0, 0.0)
+    with pytest.raises(ValueError, match=r"takes one pose: .* got shape \(1,\); call it once"):
+        ik.tool_solutions(ARM, np.array([10.0]), 5.0, 0.3)
+    assert ik.tool_solutions(ARM, np.float64(10.0), np.array(5.0), 0.3).intervals  # 0-d: one
 
 
 def test_chapter_05_s_policy_on_the_rectangle_crosses_exactly_the_links_the_text_names():
