@@ -499,6 +499,7 @@ def _result(columns, one: bool) -> np.ndarray:
 def _unreachable(x, y, r, closed: _Closed, what: str = "target") -> UnreachableError:
     x, y, r = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, r)))
     bad = _outside(r, closed)
+    r = np.where(np.isfinite(r), r, np.hypot(x, y))  # (a batch's x*x + y*y overflows at 1e154)
     inner, outer = closed.inner, closed.outer
     if x.ndim == 0:
         message = (f"{what} ({exact_text(x)}, {exact_text(y)}) is "

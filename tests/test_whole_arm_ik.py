@@ -228,6 +228,8 @@ def test_a_pose_too_far_out_to_square_is_refused_not_nan():
     assert info.value.mask.tolist() == [True, False]
     with pytest.raises(rl.UnreachableError, match="no nearer to the base than 1e"):
         ARM.ik_tool_auto(1e200, 0.0, 0.0)
+    with pytest.raises(rl.UnreachableError, match=r"first at index \(0,\): 1e\+300 from the"):
+        ARM.ik_frame3(np.array([1e300, 1.0]), np.array([0.0, 1.0]), 0.0)
 
 
 def test_a_link_of_zero_length_is_refused_by_the_closed_form():
