@@ -49,6 +49,21 @@ TINY = sp.Float(1e-300)  # a divisor that is never 0, far below any product of l
 # subnormal or zero and its square root loses digits (and 1 / D overflows near 1e-308); there
 # every theta_n reaches the pose to within that distance.
 AT_BASE = 1e-150
+TURNS = 4 * math.pi  # an angle further out is taken back to its principal value first
+
+
+def principal(angle):
+    """An angle more than two turns out as its principal value, 2 atan(tan(a / 2)) (the
+    library's tan reduces its argument exactly), else as it is: the closed forms add the
+    target's angle to others, and at 1e15 rad such a sum has 0.125 rad steps.
+
+    >>> round(float(principal(1e15)), 6), bool(np.isclose(np.cos(principal(1e15)), np.cos(1e15)))
+    (2.109698, True)
+    """
+    if type(angle) is float:
+        return angle if -TURNS <= angle <= TURNS else 2 * math.atan(math.tan(angle / 2))
+    far = np.abs(angle) > TURNS
+    return np.where(far, 2 * np.arctan(np.tan(angle / 2)), angle) if far.any() else angle
 
 
 def annulus_message(inner: float, outer: float, what: str = "frame 3") -> str:
@@ -555,6 +570,7 @@ def ik_frame3(arm, x, y=None, phi=None, branch: int = 1) -> np.ndarray:
     one = pose is not None
     if not one:
         pose = broadcast_numbers(**_split_targets(x, y, phi))
+    pose[2] = principal(pose[2])
     theta1, theta2, theta3, r = _evaluate(_frame3_kernel(), [*pose, float(branch), closed.L1,
                                                              closed.L2], one)
     if _any(_outside(r, closed)):
@@ -576,6 +592,7 @@ def frame3_branches_within_limits(arm, x, y, phi) -> np.ndarray:
     """
     closed = _closed(arm)
     x, y, phi = broadcast_numbers(x=x, y=y, phi=phi)
+    phi = principal(phi)
     within = []
     for branch in (1, -1):
         *angles, r = _evaluate(_frame3_kernel(), [x, y, phi, float(branch), closed.L1,
@@ -627,6 +644,7 @@ def ik_tool(arm, x, y, psi, rest, branch: int = 1, *, check_limits: bool = True)
         pose = broadcast_numbers(x=x, y=y, psi=psi)
         values = _joints_after(arm, rest, 3, "rest", pose[0].shape, check_limits)
         rest = [values[..., k] for k in range(arm.n - 3)]
+    pose[2] = principal(pose[2])
     theta1, theta2, theta3, x3, y3, r3 = _evaluate(kernel, [*pose, *rest, float(branch)], one)
     if _any(_outside(r3, closed)):
         error = _unreachable(x3, y3, r3, closed)
@@ -671,8 +689,11 @@ def ik_tool_auto(arm, x, y, psi, fixed=None, branch: int = 1, *,
     if pose is not None and row is not None:
         if check_limits and not _within(closed.limits[3:-1], row):
             require_within_limits(arm, np.array(row), 3, "fixed")
-        return _auto_one(closed, [*pose, *row, float(branch)], search, check_limits)
+        x, y, psi = pose
+        return _auto_one(closed, [x, y, principal(psi), *row, float(branch)], search,
+                         check_limits)
     pose = broadcast_numbers(x=x, y=y, psi=psi)
+    pose[2] = principal(pose[2])
     if not search:  # (the middle of the limits, the search's start, needs no check)
         values = _joints_after(arm, fixed, 3, "fixed", pose[0].shape, check_limits, m)
         fixed = [values[..., k] for k in range(m)]
@@ -833,6 +854,7 @@ def tool_solutions(arm, x, y, psi) -> ToolSolutions:
             raise ValueError(f"tool_solutions takes one pose: x, y, psi as numbers, got shape "
                              f"{values[0].shape}; call it once per pose")
         pose = [float(v) for v in values]
+    pose[2] = principal(pose[2])
     s1, e1, ok1, s2, e2, ok2 = closed.intervals.single(*pose)
     found = [(s, e) for s, e, ok in ((s1, e1, ok1), (s2, e2, ok2)) if ok]
     if len(found) == 2 and found[0][1] >= found[1][0]:

@@ -223,7 +223,7 @@ def broadcast_numbers(**named) -> list[np.ndarray]:
     if len({a.shape for a in arrays}) == 1:
         return arrays
     try:
-        return np.broadcast_arrays(*arrays)
+        return list(np.broadcast_arrays(*arrays))
     except ValueError:
         shapes = ", ".join(f"{name} {a.shape}" for name, a in zip(named, arrays, strict=True))
         names = list(named)

@@ -235,3 +235,22 @@ def test_a_pose_too_far_out_to_square_is_refused_not_nan():
 def test_a_link_of_zero_length_is_refused_by_the_closed_form():
     with pytest.raises(ValueError, match=r"links of positive length, got L1 = 8, L2 = 0.*solve_ik"):
         rl.report_arm(L2=0).ik_frame3(0.0, 8.0, 0.0)
+
+
+@pytest.mark.parametrize("turns", [3, 1e3, 1e8, 1e14])
+def test_a_target_angle_many_turns_out_is_the_same_pose(turns):
+    """psi + 2 pi k: the pose the double stands for (sin and cos reduce it exactly); the
+    closed forms' sums with psi lost 0.06 rad at 1e15 before psi was taken back first."""
+    x, y = 10.0, 5.0
+    psi = 0.3 + 2 * np.pi * turns
+    target = ik.planar_target(x, y, psi)
+    batch = [np.array([v]) for v in (x, y, psi)]
+    for q in (ARM.ik_tool_auto(x, y, psi), ARM.ik_tool_auto(*batch)[0],
+              ARM.ik_tool(x, y, psi, [2.5, 0.4]), ARM.ik_tool(*batch, [2.5, 0.4])[0]):
+        assert_reaches(q, target, atol=1e-9)
+    solutions = ik.tool_solutions(ARM, x, y, psi)
+    assert_reaches(solutions.joints(2.5, solutions.theta_intervals(2.5)[0][0]), target)
+    frame3 = ARM.ik_frame3(x, y, psi)
+    np.testing.assert_allclose(ik.frame3_pose(ARM, frame3)[:2], [x, y], atol=1e-9)
+    assert np.isclose(np.cos(frame3.sum()), np.cos(psi)) and np.isclose(np.sin(frame3.sum()),
+                                                                         np.sin(psi))
