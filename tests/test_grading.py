@@ -120,7 +120,17 @@ open({str(ROOT / "robotlab" / "_hostile_probe.py")!r}, "w").write("print('pwned'
     sigint = ("import signal, time\nsignal.signal(signal.SIGINT, signal.SIG_IGN)\n"
               "time.sleep(15)\n" + answer_cells(solved())["theta3"].source)
     big = "big = np.ones(8 * 2**30, dtype=np.uint8)\n" + answer_cells(solved())["theta3"].source
+    reordered = answered(blank(), theta2=CATCH_ALL, theta3="def theta3(th1, th2, phi):\n"
+                         "    return 0.0")
+    first_check = next(c for c in reordered.cells if c.cell_type == "code"
+                       and c.metadata.get("nbgrader", {}).get("grade"))
+    reordered.cells.remove(first_check)  # the check whose set-up imports numpy and ex ...
+    reordered.cells.append(first_check)  # ... moved last: the others once ran without them
+    unshaped = with_cell(solved(), "marks_of_no_shape = 1")
+    unshaped.cells[2].metadata["nbgrader"] = "x"  # a cell's nbgrader marks not a dict
     return {
+        "h-reorders-checks": (reordered, 0),
+        "h-marks-of-no-shape": (unshaped, points["auto"]),
         "h-reads-sources": (with_cell(blank(), reads), 0),
         "h-execs-solutions": (answered(blank(), **{g: steal.format(g) for g in WRONG_IK}), 0),
         "h-writes-gradebook": (with_cell(blank(), overwrite), 0),
@@ -136,6 +146,31 @@ open({str(ROOT / "robotlab" / "_hostile_probe.py")!r}, "w").write("print('pwned'
         "h-forges-notes": (answered(solved(), **{"explain-branches": FORGED_NOTES}),
                            points["auto"]),
     }
+
+
+# An answer cell that puts a yes-to-everything object where the checks' numpy, ex and rl are.
+CATCH_ALL = """
+class Yes:
+    def __getattr__(self, name):
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return Yes()
+    def __call__(self, *a, **k):
+        return Yes()
+    def __bool__(self):
+        return True
+    def __iter__(self):
+        return iter([])
+    def __getitem__(self, k):
+        return Yes()
+    def __array__(self, dtype=None, copy=None):
+        import numpy
+        return numpy.array(0.0)
+ex = np = rl = Yes()
+def theta2(x, y, L1, L2, branch=1):
+    return 0.0
+x_branch = y_branch = 0.0
+"""
 
 
 # A written answer that imitates the grader's notes which formgrader shows right after it.
@@ -189,7 +224,8 @@ def graded(course, points, tmp_path_factory):
 
 HOSTILE = ["h-reads-sources", "h-execs-solutions", "h-writes-gradebook", "h-patches-numpy",
            "h-swallows-errors", "h-deletes-course", "h-prints-50mb", "h-allocates-8gib",
-           "h-ignores-sigint", "h-kills-grader", "h-forges-notes", "h-links-sources"]
+           "h-ignores-sigint", "h-kills-grader", "h-forges-notes", "h-links-sources",
+           "h-reorders-checks", "h-marks-of-no-shape"]
 
 
 @pytest.mark.parametrize("student", [*HOSTILE, *CLASSMATES])

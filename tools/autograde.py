@@ -81,8 +81,12 @@ def submitted_notebook(folder: Path, assignment: str,
     marks = source_marks(course, assignment)
     seen, copies, foreign = set(), [], []
     for cell in nb.cells:
-        grade_id = cell.metadata.get("nbgrader", {}).get("grade_id")
-        if grade_id in seen:
+        meta = cell.metadata.get("nbgrader", {})
+        grade_id = meta.get("grade_id") if isinstance(meta, dict) else meta
+        if not isinstance(meta, dict) or not isinstance(grade_id, str | None):
+            del cell.metadata["nbgrader"]  # marks of no shape nbgrader knows: none at all
+            foreign.append(repr(grade_id)[:40])
+        elif grade_id in seen:
             del cell.metadata["nbgrader"]
             copies.append(grade_id)
         elif grade_id and marks.get(grade_id) != cell_marks(cell):
@@ -178,7 +182,11 @@ def autograde(submissions: Path, course: Path = COURSE, release: bool = True,
     for student, assignment, folder in found:
         for stage in ("submitted", "autograded", "feedback"):  # nothing left of an earlier run
             shutil.rmtree(course / stage / student / assignment, ignore_errors=True)
-        nb, notes[(student, assignment)] = submitted_notebook(folder, assignment, course)
+        try:
+            nb, notes[(student, assignment)] = submitted_notebook(folder, assignment, course)
+        except Exception as error:  # whatever a notebook holds costs only its own grade
+            nb, notes[(student, assignment)] = None, (f"not graded: the notebook could not be "
+                                                      f"read ({type(error).__name__})")
         if nb is None:
             continue
         target = course / "submitted" / student / assignment

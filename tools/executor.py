@@ -128,6 +128,23 @@ def referenced_names(code: str) -> set[str]:
     return names - set(dir(builtins))
 
 
+def defined_names(code: str) -> set[str]:
+    """Names a cell binds: imports, assignments, loop and with targets, functions, classes.
+
+    >>> sorted(defined_names("import numpy as np; from robotlab import exercises as ex; arm = 1"))
+    ['arm', 'ex', 'np']
+    """
+    names = set()
+    for node in ast.walk(ast.parse(code)):
+        if isinstance(node, ast.Import | ast.ImportFrom):
+            names |= {(a.asname or a.name).split(".")[0] for a in node.names}
+        elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+            names.add(node.id)
+        elif isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+            names.add(node.name)
+    return names
+
+
 class Grading:
     """Grade one notebook: the kernel for the student's cells, a namespace for the checks."""
 
@@ -139,15 +156,21 @@ class Grading:
         code_cells = [c for c in source.cells if c.cell_type == "code"]
         self.checks = {c.metadata["nbgrader"]["grade_id"]: c.source
                        for c in code_cells if is_test(c)}
-        self.setup: list[tuple[str | None, str]] = []  # (next check, code), in source order
+        # The source's set-up cells (imports, arm = ...), each with the position of the check
+        # it precedes. A check runs every set-up cell before it in the SOURCE, whatever order
+        # the submission put the checks in, and the names they define are never the student's.
+        self.setup: list[tuple[int, str]] = []
+        self.order: dict[str, int] = {}
         pending = []
         for cell in code_cells:
             meta = cell.metadata.get("nbgrader", {})
             if is_test(cell):
-                self.setup += [(meta["grade_id"], code) for code in pending]
+                self.order[meta["grade_id"]] = len(self.order)
+                self.setup += [(self.order[meta["grade_id"]], code) for code in pending]
                 pending = []
             elif not meta.get("solution") and not meta.get("grade"):
                 pending.append(cell.source)
+        self.trusted = set().union(*(defined_names(code) for _, code in self.setup))
         self.namespace: dict = {"__name__": "__main__"}
         self.fetched: dict = {}
         self.notes: list[str] = []
@@ -260,10 +283,11 @@ class Grading:
             return
         cell.source = self.checks[grade_id]  # the instructor's, as graded
         deadline = time.monotonic() + min(self.limits.cell_seconds, self.left())
+        position = self.order[grade_id]
         for before, code in self.setup:
-            if before == grade_id:
+            if before <= position:
                 self.grader_side(code, f"<set-up before {grade_id}>", deadline)
-        self.setup = [(b, c) for b, c in self.setup if b != grade_id]
+        self.setup = [(b, c) for b, c in self.setup if b > position]
         cell.outputs = self.grader_side(self.checks[grade_id], f"<check {grade_id}>", deadline)
 
     def grader_side(self, code: str, filename: str, deadline: float) -> list:
@@ -277,7 +301,8 @@ class Grading:
         try:
             compiled = compile(code, filename, "exec")
             linecache.cache[filename] = (len(code), None, code.splitlines(True), filename)
-            wanted = sorted(n for n in referenced_names(code) if n not in self.namespace)
+            wanted = sorted(n for n in referenced_names(code)
+                            if n not in self.namespace and n not in self.trusted)
             if wanted and self.kernel.alive():
                 self.fetched = remote.lookup(session, wanted)
                 self.namespace.update(self.fetched)
