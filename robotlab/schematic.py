@@ -50,7 +50,7 @@ from .plotting import (
 # The posture of the course's Figure 1: no link crosses another, every angle is clear of 0.
 FIGURE_1_Q = np.array([np.radians(30), np.radians(50), np.radians(80), 3.0, np.radians(-60)])
 Z_AXIS_COLOR = PALETTE[0]
-ANGLE_COLOR = PALETTE[3]
+ANGLE_COLOR = PALETTE[5]  # sky blue: the tool is reddish purple
 AXIS_COLORS = {"x": X_AXIS_COLOR, "y": Y_AXIS_COLOR, "z": Z_AXIS_COLOR}
 DIMENSION_COLOR = "0.25"
 TRIAD = 0.085  # arrow length of a frame's axes, of the arm's extent
