@@ -321,7 +321,7 @@ class _Step:
         out = []
         for value, wraps, (low, high) in zip(q, self.wraps, self.bounds, strict=True):
             if wraps and not -math.pi < value <= math.pi:
-                value = math.pi - (math.pi - value) % TAU
+                value = math.pi - (math.pi - value) % math.tau
             out.append(min(max(value, low), high))
         return out
 
@@ -415,8 +415,6 @@ class _Step:
                 raw, lam = q, min(lam * 3, 1e3)
             iteration += 1
 
-
-TAU = 2 * math.pi
 
 
 def _planar_error(current: sp.Matrix, target: sp.Matrix) -> list[sp.Expr]:

@@ -46,6 +46,7 @@ from .plotting import (
     ArmDrawing,
     fit_view,
 )
+from .poses import wrap
 
 # The posture of the course's Figure 1: no link crosses another, every angle is clear of 0.
 FIGURE_1_Q = np.array([np.radians(30), np.radians(50), np.radians(80), 3.0, np.radians(-60)])
@@ -211,7 +212,7 @@ def arcs(arm: SerialArm, q) -> list[AngleArc]:
         z = frames[i, :3, 2]
         if joint.kind != "revolute" or abs(abs(z[2]) - 1) > IN_PAGE:
             continue
-        theta = (float(q[i - 1]) + float(joint.theta) + np.pi) % (2 * np.pi) - np.pi
+        theta = float(wrap(float(q[i - 1]) + float(joint.theta)))
         degrees = _number(np.degrees(theta))
         found.append(AngleArc(rf"$\theta_{{{i}}} = {degrees}^\circ$", frames[i, :2, 3],
                               _angle(frames[i - 1, :2, 0]), float(np.sign(z[2]) * theta),

@@ -79,8 +79,11 @@ def test_the_2r_closed_form_lambdifies_with_numpy_and_is_zero_at_the_origin():
     theta1, theta2, _ = ik.planar_2r_expressions(x, y, 1, 8, 8)
     rng = np.random.default_rng(4)
     px, py = rng.uniform(-11, 11, (2, 50))
-    numbers = sp.lambdify((x, y), [theta1, theta2], "numpy")(px, py)
-    np.testing.assert_allclose(np.c_[numbers].T, report_arm().ik_frame3(px, py, 0.0)[:, :2],
-                               atol=1e-12)
+    angles = np.c_[sp.lambdify((x, y), [theta1, theta2], "numpy")(px, py)].T
+    np.testing.assert_allclose(angles, report_arm().ik_frame3(px, py, 0.0)[:, :2], atol=1e-12)
+    # and, independently of robotlab's kernels, the elbow's end is the target (by hand)
+    reach = np.hypot(px, py) <= 16
+    elbow_end = 8 * np.exp(1j * angles[:, 0]) + 8 * np.exp(1j * angles.sum(axis=1))
+    np.testing.assert_allclose(elbow_end[reach], (px + 1j * py)[reach], atol=1e-9)
     assert theta1.subs({x: 0, y: 0}) == 0
     assert sp.lambdify(x, Wrap(x), "numpy")(np.array([4.0])) == pytest.approx(4 - 2 * np.pi)

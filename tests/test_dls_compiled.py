@@ -26,7 +26,10 @@ def reference_solve(arm, target, q0, task, damping=1e-2, null_gain=0.1, tol=1e-1
     else:
         def task_error(q):
             return pose_error(arm.fk(q), target)[rows]
-    low, high, limited, revolute = dls._limits(arm)
+    limits = [j.limits or (-np.inf, np.inf) for j in arm.dh.joints]
+    low, high = np.array(limits).T
+    limited = np.array([j.limits is not None for j in arm.dh.joints])
+    revolute = np.array([kind == "R" for kind in arm.dh.kinds])
     finite_low, finite_high = np.where(limited, low, 0.0), np.where(limited, high, 1.0)
     mid, span = (finite_low + finite_high) / 2, finite_high - finite_low
 
@@ -52,7 +55,8 @@ def reference_solve(arm, target, q0, task, damping=1e-2, null_gain=0.1, tol=1e-1
         candidates = [step]
         if error > dls.NULL_SPACE_UNTIL:
             grad_h = np.where(limited, -(q - mid) / span, 0.0) * free
-            candidates.insert(0, step + null_gain * dls._null_space_part(Jf, grad_h))
+            null_part = grad_h - np.linalg.pinv(Jf) @ (Jf @ grad_h)  # (I - J+ J) grad_h
+            candidates.insert(0, step + null_gain * null_part)
         for candidate in candidates:
             trial = project(q + candidate)
             e_trial = task_error(trial)
