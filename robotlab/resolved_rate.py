@@ -29,11 +29,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .dls import TASK_ROWS
 from .poses import planar_angle, planar_error, planar_target
 from .trajectory import CUBIC, Profile
 from .validation import broadcast_numbers
 
-PLANAR_ROWS = [0, 1, 5]  # x, y and the rotation about z of the geometric Jacobian
+PLANAR_ROWS = TASK_ROWS["planar"]  # x, y and the rotation about z of the geometric Jacobian
 
 
 def dls_step(J: np.ndarray, dx: np.ndarray, damping: float) -> np.ndarray:  # noqa: N803

@@ -68,7 +68,7 @@ def test_duality_velocity_and_force_ellipses_share_axes_with_inverse_lengths(q):
     assert _same_axes(force.axes[:, ::-1], velocity.axes)  # the duality: same axes ...
     np.testing.assert_allclose(velocity.lengths * force.lengths[::-1], 1, rtol=1e-9)  # ... 1/σ
     np.testing.assert_allclose(velocity.centre, arm.fk(q)[:2, 3])
-    assert ellipses.manipulability(J) == pytest.approx(np.prod(velocity.lengths), rel=1e-9)
+    assert ellipses.manipulability(J) == pytest.approx(np.sqrt(np.linalg.det(JJt)), rel=1e-9)
     # Every boundary point is the image of a unit joint rate, and of unit joint loads.
     v, f = velocity.boundary(7) - velocity.centre, force.boundary(7) - force.centre
     np.testing.assert_allclose(np.einsum("ni,ij,nj->n", v, np.linalg.inv(JJt), v), 1,
