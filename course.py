@@ -3,6 +3,7 @@
 
     python3 course.py lab        open the course: JupyterLab on notebooks/
     python3 course.py test       run every test: ruff, unit tests, doctests, notebooks (nbval)
+    python3 course.py test --fast   the author's loop: the unit and content tiers only
     python3 course.py execute [NOTEBOOK|TWIN ...]  update notebooks from their text twins
                                  (.md) and re-execute them in a fresh kernel (authors)
     python3 course.py bench      run the benchmarks and print their table
@@ -32,6 +33,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 import venv
 from pathlib import Path
 
@@ -43,8 +45,9 @@ STAMP = VENV / ".robotlab-environment"
 ENV_FILES = ("environment.txt", "pyproject.toml", "hub/requirements.txt")
 HUB = ROOT / "hub"
 # The editions' tools, installed on first use of `slides` or `book`: reveal.js and MathJax from
-# npm (tools/editions/package-lock.json), the book's Sphinx stack in its own venv.
-EDITIONS = ROOT / "tools" / "editions"
+# npm (robotlab_tools/editions/assets/package-lock.json), the book's Sphinx stack in its own
+# venv.
+EDITIONS = ROOT / "robotlab_tools" / "editions" / "assets"
 BOOK_VENV = ROOT / ".venv-book"
 BOOK_REQUIREMENTS = ROOT / "requirements-book.txt"
 
@@ -106,7 +109,8 @@ def ensure_npm(folder: Path, what: str) -> None:
 
 
 def ensure_npm_assets() -> None:
-    """reveal.js and MathJax for the slides and the book, in tools/editions/node_modules."""
+    """reveal.js and MathJax for the slides and the book, in
+    robotlab_tools/editions/assets/node_modules."""
     ensure_npm(EDITIONS, "reveal.js and MathJax")
 
 
@@ -156,11 +160,19 @@ def lab(args: list[str]) -> None:
 # The class hub's end-to-end test starts 30 JupyterLab servers at once: on a 2-core machine it
 # runs on its own, after the rest, so that its load cannot push other tests' kernels past the
 # grader's time limits.
-ALONE = "tests/test_hub.py"
+ALONE = "tests/system/test_hub.py"
 
 
 def test(args: list[str]) -> None:
+    """ruff, then pytest: everything (the hub's test alone, last), or ``--fast``: the unit and
+    content tiers (no browser, sandbox, hub, editions or Octave), with the time it took."""
     run([PYTHON, "-m", "ruff", "check", "."], env=tool_env())
+    if args[:1] == ["--fast"]:
+        started = time.monotonic()
+        run([PYTHON, "-m", "pytest", "-m", "not system", *args[1:]], env=tool_env())
+        print(f"course.py test --fast: the unit and content tiers passed in "
+              f"{time.monotonic() - started:.0f} s", flush=True)
+        return
     if args:
         run([PYTHON, "-m", "pytest", *args], env=tool_env())
         return
@@ -169,7 +181,7 @@ def test(args: list[str]) -> None:
 
 
 def tool(module: str):
-    """A command of robotlab_tools (tools/, installed as that package)."""
+    """A command of robotlab_tools (``module`` its dotted path in that package)."""
     def run_tool(args: list[str]) -> None:
         run([PYTHON, "-m", f"robotlab_tools.{module}", *args], env=tool_env())
     return run_tool
@@ -203,17 +215,18 @@ def ensure_proxy() -> None:
 
 def hub(args: list[str]) -> None:
     ensure_proxy()
-    tool("hub")(args)
+    tool("hub.server")(args)
 
 
-COMMANDS = {"lab": lab, "test": test, "execute": tool("execute_notebooks"), "bench": bench,
-            "validate": tool("validate"), "slides": slides, "book": book,
-            "student-edition": tool("edition"), "autograde": tool("autograde"),
-            "solutions": tool("solutions"), "bench-hub": bench_hub, "hub": hub}
+COMMANDS = {"lab": lab, "test": test, "execute": tool("authoring.execute"), "bench": bench,
+            "validate": tool("grading.validate"), "slides": slides, "book": book,
+            "student-edition": tool("editions.student"), "autograde": tool("grading.autograde"),
+            "solutions": tool("grading.solutions"), "bench-hub": bench_hub, "hub": hub}
 # What each command needs besides robotlab (the student edition: notebooks, validate.py).
-NEEDS = {"lab": "notebooks", "test": "tests", "execute": "tools/execute_notebooks.py",
-         "bench": "benchmarks/run.py", "validate": "tools/validate.py",
-         "slides": "tools/slides.py", "book": "tools/book.py",
+NEEDS = {"lab": "notebooks", "test": "tests", "execute": "robotlab_tools/authoring/execute.py",
+         "bench": "benchmarks/run.py", "validate": "robotlab_tools/grading/validate.py",
+         "slides": "robotlab_tools/editions/slides.py",
+         "book": "robotlab_tools/editions/book.py",
          "student-edition": "course/source", "autograde": "course/source",
          "solutions": "course/source", "bench-hub": "benchmarks/hub.py", "hub": "hub"}
 

@@ -20,7 +20,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from robotlab_tools.hub_harness import (
+from robotlab_tools.hub.harness import (
     ClassHub,
     answered,
     nbgrader_action,

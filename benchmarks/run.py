@@ -31,7 +31,8 @@ import robotlab as rl
 from robotlab import trajectory as tr
 from robotlab import widgets
 from robotlab.report_code import ma_trans
-from robotlab_tools import execute_notebooks, jupyter_browser
+from robotlab_tools.authoring import execute as execute_notebooks
+from robotlab_tools.testing import browser as jupyter_browser
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = Path(__file__).resolve().parent / "results" / "latest.json"

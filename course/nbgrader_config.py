@@ -16,15 +16,15 @@ c.ClearSolutions.text_stub = "YOUR ANSWER HERE"
 c.OverwriteCells.add_missing_cells = True
 
 # Submissions are untrusted: their cells run in a sandboxed kernel and the graded test cells
-# run in the grader's own process (robotlab_tools.executor, in place of nbgrader's Execute).
+# run in the grader's own process (robotlab_tools.grading.executor, in place of nbgrader's Execute).
 c.Autograde.autograde_preprocessors = [
-    "robotlab_tools.executor.SandboxedExecute",
+    "robotlab_tools.grading.executor.SandboxedExecute",
     "nbgrader.preprocessors.IgnorePattern",
     # The model answer and rubric beside each written answer, for formgrader. A cell of the
     # submission that carries the notes' mark in its metadata is dropped first, so only the
     # notes put there now carry it (the student's own markdown is quoted under a label by
     # SandboxedExecute, so that it cannot pass for the notes either).
-    "robotlab_tools.feedback.GraderNotes",
+    "robotlab_tools.grading.feedback.GraderNotes",
     "nbgrader.preprocessors.LimitOutput",
     "nbgrader.preprocessors.SaveAutoGrades",
     "nbgrader.preprocessors.AssignLatePenalties",
@@ -40,7 +40,7 @@ c.SandboxedExecute.output_limit = 100_000  # bytes of output kept per cell
 # notes.
 c.GenerateFeedback.preprocessors = [
     "nbgrader.preprocessors.GetGrades",
-    "robotlab_tools.feedback.HideChecks",
+    "robotlab_tools.grading.feedback.HideChecks",
     "nbconvert.preprocessors.CSSHTMLHeaderPreprocessor",
 ]
 # Worked solutions for after the deadline: without the hidden tests (the next class's).

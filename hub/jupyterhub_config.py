@@ -5,15 +5,15 @@ JupyterLab of their own (the course's Python, started as them) on their own copy
 (``~/robotlab-course``, synced at every spawn without touching their edits), with the
 Assignments tab of nbgrader's exchange and the course's server settings (jupyter-config/:
 TCP_NODELAY); the instructor (an admin of the hub) owns the course and the exchange. Idle
-servers are stopped by jupyterhub-idle-culler. robotlab_tools.hub sets the environment variables
-read here.
+servers are stopped by jupyterhub-idle-culler. robotlab_tools.hub.server sets the environment
+variables read here.
 """
 
 import os
 import sys
 from pathlib import Path
 
-from robotlab_tools.hub import CHAPTERS, python_env
+from robotlab_tools.hub.server import CHAPTERS, python_env
 
 c = get_config()  # noqa: F821 - provided by traitlets when it loads this file
 
@@ -62,7 +62,7 @@ async def before_spawn(spawner):
     shared = [f"{key}={value}" for key, value in python_env().items()]
     sync = await asyncio.create_subprocess_exec(
         "runuser", "-u", spawner.user.name, "--", "env", *shared, sys.executable,
-        "-m", "robotlab_tools.hub", "sync-chapters",
+        "-m", "robotlab_tools.hub.server", "sync-chapters",
         stdout=asyncio.subprocess.PIPE, stderr=asyncio.subprocess.STDOUT, cwd="/")
     out, _ = await sync.communicate()
     if sync.returncode:

@@ -20,7 +20,8 @@ numbered in the report's order within a chapter and kind. Ids are stable: an ite
 when its verdict changes, a new item takes the next free number, and no id is reused.
 ``was`` names the course's old per-table numbers (E1-E17, S1-S5).
 
-Listing lines are those of the transcriptions in ``tools/octave/`` (``LISTINGS``), formulas are
+Listing lines are those of the transcriptions in ``robotlab_tools/report/listings/``
+(``LISTINGS``), formulas are
 numbered per section in the order of the report's display formulas (``REPORT_FORMULAS`` of
 them per section); the tests check that the items cover every line and every formula.
 
@@ -298,7 +299,7 @@ AUDIT: tuple[Item, ...] = (
           "'vertical dimensions mismatch (1x4 vs 1x3)', MATLAB already at the newline inside "
           "row 1's parentheses (Octave continues there, and in the th lines). Whether the "
           "breaks are the report's or its page's, the listing cannot be typed in as printed; "
-          "tools/octave/ joins this one row", p.round_trip_syntax, was="new"),
+          "robotlab_tools/report/listings/ joins this one row", p.round_trip_syntax, was="new"),
     _code("3.M12", "mistake", RT, (17,), "yy", "yy(k)=P0(3);", "yy(k)=P0(2);",
           "P0(3) is z, 0 for every planar posture: the 'path' collapses onto a line",
           p.yy_is_z, was="E16"),

@@ -2,7 +2,8 @@
 
 The notebooks run these beside robotlab's own results to show what the report's code really
 produces; the tests compare them with the same listings run in GNU Octave
-(``tools/octave_report.py``) and use them as an independent reference where the report is right.
+(``robotlab_tools/report/octave.py``) and use them as an independent reference where the report
+is right.
 Nothing in robotlab's own kinematics calls this module.
 
 MATLAB's numbers are kept, not numpy's: a MATLAB value is real until an operation gives it a

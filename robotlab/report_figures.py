@@ -8,7 +8,7 @@ arguments ignored"; Octave drops them silently). :class:`MatlabGraphics` keeps t
 :func:`chapter2_figures` and :func:`chapter3_figures` replay the report's figure calls on it,
 and :func:`draw` renders a figure with matplotlib, so a notebook shows what the report's code
 really draws. The tests compare these figures with the ones GNU Octave leaves behind when it
-runs the listings (``tools/octave_report.py``).
+runs the listings (``robotlab_tools/report/octave.py``).
 
 >>> figures = chapter3_figures()
 >>> [axes.ylabel for axes in figures["Figure 6"].axes]

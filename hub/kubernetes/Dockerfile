@@ -1,7 +1,7 @@
 # The students' single-user image for Zero to JupyterHub on Kubernetes, built from the course's
 # own pinned environment (environment.txt + hub/requirements.txt), with the same settings as the
 # one-server hub: the course's jupyter-config/ (TCP_NODELAY), the students' UI and the exchange
-# (written by robotlab_tools.hub), the chapters copied into ~/robotlab-course at every start without
+# (written by robotlab_tools.hub.server), the chapters copied into ~/robotlab-course at every start without
 # touching a student's edits. It carries no solution: course/ is not copied.
 #
 #   docker build -f hub/kubernetes/Dockerfile -t REGISTRY/robotlab-singleuser:TAG .
@@ -21,14 +21,14 @@ WORKDIR ${ROBOTLAB}
 COPY environment.txt pyproject.toml README.md ./
 COPY hub/requirements.txt hub/requirements.txt
 COPY robotlab/ robotlab/
-COPY tools/ tools/
+COPY robotlab_tools/ robotlab_tools/
 RUN python -m venv .venv \
  && .venv/bin/pip install --upgrade pip \
  && .venv/bin/pip install -r environment.txt -r hub/requirements.txt
 COPY notebooks/ notebooks/
 COPY jupyter-config/ jupyter-config/
 # The students' server settings, for the exchange mounted at /srv/robotlab/exchange.
-RUN .venv/bin/python -m robotlab_tools.hub server-configs --state /srv/robotlab
+RUN .venv/bin/python -m robotlab_tools.hub.server server-configs --state /srv/robotlab
 
 ENV PATH=${ROBOTLAB}/.venv/bin:${PATH} \
     JUPYTER_CONFIG_PATH=/srv/robotlab/student-config:${ROBOTLAB}/jupyter-config \
@@ -38,4 +38,4 @@ WORKDIR ${HOME}
 EXPOSE 8888
 ENTRYPOINT ["tini", "--"]
 # `singleuser` copies the chapters into ~/robotlab-course, then runs jupyterhub-singleuser there.
-CMD ["python", "-m", "robotlab_tools.hub", "singleuser"]
+CMD ["python", "-m", "robotlab_tools.hub.server", "singleuser"]

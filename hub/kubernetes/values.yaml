@@ -37,7 +37,7 @@ singleuser:
     name: registry.example.org/robotlab-singleuser  # built from hub/kubernetes/Dockerfile
     tag: "2026.12"
   # the image's command: copy the chapters into ~/robotlab-course, then jupyterhub-singleuser
-  cmd: ["python", "-m", "robotlab_tools.hub", "singleuser"]
+  cmd: ["python", "-m", "robotlab_tools.hub.server", "singleuser"]
   defaultUrl: /lab/tree/00-start-here.ipynb
   # measured on the one-server hub: a student's server with one kernel of the course's
   # notebooks about 300 MiB (see README, "A class on JupyterHub")

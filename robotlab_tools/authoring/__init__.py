@@ -1,0 +1,1 @@
+"""Authoring: the notebooks made from their text twins and run (``execute``, ``twins``)."""

@@ -1,0 +1,2 @@
+"""Grading: autograding in the sandbox, the course folder, worked solutions, the students'
+validate."""
