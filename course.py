@@ -194,13 +194,13 @@ def bench(args: list[str]) -> None:
 def slides(args: list[str]) -> None:
     if args[:1] != ["--check"]:
         ensure_npm_assets()
-    tool("slides")(args)
+    tool("editions.slides")(args)
 
 
 def book(args: list[str]) -> None:
     ensure_npm_assets()
     ensure_book_environment()
-    tool("book")(args)
+    tool("editions.book")(args)
 
 
 def bench_hub(args: list[str]) -> None:
