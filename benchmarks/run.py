@@ -28,9 +28,9 @@ import numpy as np
 import sympy as sp
 
 import robotlab as rl
-from robotlab import trajectory as tr
-from robotlab import widgets
-from robotlab.report_code import ma_trans
+from robotlab.algorithms import trajectory as tr
+from robotlab.course.report_code import ma_trans
+from robotlab.drawing import widgets
 from robotlab_tools.authoring import execute as execute_notebooks
 from robotlab_tools.testing import browser as jupyter_browser
 
@@ -150,7 +150,7 @@ def whole_arm_rows(arm, peer: Peer, poses) -> list[dict]:
     ``ETS.ik_LM`` solves the same poses from the same start; its median is each row's RTB
     column and the target of ``solve_ik``."""
     start = [0.1, 0.5, 0.3, 2.5, 0.0]
-    targets = [(float(T[0, 3]), float(T[1, 3]), float(rl.ik.planar_angle(T))) for T in poses]
+    targets = [(float(T[0, 3]), float(T[1, 3]), float(rl.planar_angle(T))) for T in poses]
     rtb = None
     if peer.available():
         ets = peer.robot.ets()
@@ -158,7 +158,7 @@ def whole_arm_rows(arm, peer: Peer, poses) -> list[dict]:
                                                        slimit=100, tol=1e-20)[0], list(poses))
         rtb_ok = np.mean([reaches(arm, q, T) for q, T in zip(answers, poses, strict=True)])
     solvers = {
-        "ik_tool_auto (closed form)": (lambda p: arm.ik_tool_auto(*p), 10e-6),
+        "ik_tool_auto (closed form)": (lambda p: rl.ik_tool_auto(arm, *p), 10e-6),
         "solve_ik (damped least squares)":
             (lambda p: rl.solve_ik(arm, p, q0=start, task="planar").q, rtb),
     }
@@ -215,10 +215,10 @@ def rows_for(repeat: int, notebooks: bool, browser: bool = False) -> list[dict]:
     np.testing.assert_allclose(arm.fk(Q), numpy_loop_fk(Q), atol=1e-9)  # same answer first
     rect_t = np.linspace(0, 20, 2001)
     xy = tr.report_rectangle().positions(rect_t)
-    np.testing.assert_allclose(arm.ik_frame3(xy[:, 0], xy[:, 1], 0.0), numpy_loop_ik(xy),
+    np.testing.assert_allclose(rl.ik_frame3(arm, xy[:, 0], xy[:, 1], 0.0), numpy_loop_ik(xy),
                                atol=1e-9)
     Qp, poses = full_arm_poses(arm)  # noqa: N806
-    psi = rl.ik.planar_angle(poses)
+    psi = rl.planar_angle(poses)
     rows: list[dict] = []
 
     def add(name, fn, reference=None, peer_fn=None, target=None, n=repeat, note="", per=1):
@@ -238,20 +238,20 @@ def rows_for(repeat: int, notebooks: bool, browser: bool = False) -> list[dict]:
         peer_fn=lambda: peer.ets.eval(Q), target=0.3e-3)
     add("jacobian, one configuration", lambda: arm.jacobian(q),
         peer_fn=lambda: peer.ets.jacob0(q))
-    add("ik_frame3, 2001-sample rectangle", lambda: arm.ik_frame3(xy[:, 0], xy[:, 1], 0.0),
+    add("ik_frame3, 2001-sample rectangle", lambda: rl.ik_frame3(arm, xy[:, 0], xy[:, 1], 0.0),
         lambda: numpy_loop_ik(xy), target=0.3e-3)
-    add("ik_frame3, one target", lambda: arm.ik_frame3(3.0, 4.0, 0.0),
+    add("ik_frame3, one target", lambda: rl.ik_frame3(arm, 3.0, 4.0, 0.0),
         lambda: numpy_loop_ik(xy[:1]), target=5e-6)
     rest = Qp[:, 3:]
     add("ik_tool, 200 poses in one call, per pose",
-        lambda: arm.ik_tool(poses[:, 0, 3], poses[:, 1, 3], psi, rest), target=100e-6, per=200,
+        lambda: rl.ik_tool(arm, poses[:, 0, 3], poses[:, 1, 3], psi, rest), target=100e-6, per=200,
         note="closed form for the whole arm, d4 and theta5 given (the pose's own)")
     _, many = full_arm_poses(arm, 2001, seed=1)
-    many_psi = rl.ik.planar_angle(many)
-    solved = arm.ik_tool_auto(many[:, 0, 3], many[:, 1, 3], many_psi)
+    many_psi = rl.planar_angle(many)
+    solved = rl.ik_tool_auto(arm, many[:, 0, 3], many[:, 1, 3], many_psi)
     ok = np.mean([reaches(arm, qi, T) for qi, T in zip(solved, many, strict=True)])
     add("ik_tool_auto, 2001 poses in one call",
-        lambda: arm.ik_tool_auto(many[:, 0, 3], many[:, 1, 3], many_psi), target=0.3e-3,
+        lambda: rl.ik_tool_auto(arm, many[:, 0, 3], many[:, 1, 3], many_psi), target=0.3e-3,
         note=f"policy, then d4 searched where it misses: reaches {ok:.1%} of 2001 random "
              "reachable poses")
     rows.extend(whole_arm_rows(arm, peer, poses))

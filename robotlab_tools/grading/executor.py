@@ -34,7 +34,7 @@ from nbformat.v4 import new_output
 from nbgrader.preprocessors import NbGraderPreprocessor
 from traitlets import Bool, Float, Integer
 
-from robotlab.exercises import unlimited_checks
+from robotlab.course.exercises import unlimited_checks
 
 from . import remote, sandbox
 from .kernel import GRACE, Kernel, KernelLostError
@@ -132,7 +132,8 @@ def referenced_names(code: str) -> set[str]:
 def defined_names(code: str) -> set[str]:
     """Names a cell binds: imports, assignments, loop and with targets, functions, classes.
 
-    >>> sorted(defined_names("import numpy as np; from robotlab import exercises as ex; arm = 1"))
+    >>> sorted(defined_names("import numpy as np; from robotlab.course import exercises as ex; "
+    ...                      "arm = 1"))
     ['arm', 'ex', 'np']
     """
     names = set()

@@ -1,4 +1,4 @@
-"""A real class hub on 127.0.0.1 with throwaway local accounts, for tests/test_hub.py and the
+"""A real class hub on 127.0.0.1 with throwaway local accounts, for tests/system/test_hub.py and the
 hub benchmark (benchmarks/hub.py). Needs root (useradd, and the hub starts servers as users).
 
     with ClassHub(students=30) as hub:

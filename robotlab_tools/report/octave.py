@@ -4,7 +4,7 @@ The listings are in ``robotlab_tools/report/listings/*.m``, transcribed characte
 from the report
 (only the ``>>`` prompts of the section 2.3 session and the bold markup of the text conversion
 are dropped; the one line that cannot run as printed is joined with ``...``, erratum ``3.M11``
-of ``robotlab.errata``). Each chapter runs in its own Octave session, in the report's order:
+of ``robotlab.course.errata``). Each chapter runs in its own Octave session, in the report's order:
 
 - chapter 2: the session of section 2.3 (``ma_trans`` on the rows of Table 1, the two P0),
   the joint program (Figure 2) and the FK loop (Figure 3);

@@ -1,5 +1,6 @@
 """A Jupyter server on 127.0.0.1 and headless Chromium driven by Playwright, for the browser
-tests (tests/test_browser.py) and the browser latency benchmark (benchmarks/run.py --browser).
+tests (tests/system/test_browser.py) and the browser latency benchmark (benchmarks/run.py
+--browser).
 
     with lab_server(tmp) as url, chromium(tmp / "profile") as context:
         page = context.new_page()

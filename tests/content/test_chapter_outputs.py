@@ -1,13 +1,13 @@
 """What a reader of the chapters sees: results explained, never a bare check. No stored output
 is a boolean or a tuple/dict of booleans, no figure title prints a check, and no symbolic
-matrix is printed by sympy wider than the page (robotlab.printing names long entries)."""
+matrix is printed by sympy wider than the page (robotlab.course.printing names long entries)."""
 
 import json
 import re
 
 import pytest
 
-from robotlab.notebook import CHAPTERS
+from robotlab.course.notebook import CHAPTERS
 from robotlab_tools import ROOT
 
 NOTEBOOKS = ROOT / "notebooks"
@@ -60,7 +60,7 @@ def test_no_symbolic_matrix_is_wider_than_the_page(chapter):
             if max(len(r) for r in rows) > PAGE:
                 wide.append(n)
     assert not wide, f"{chapter.name}: cells {wide} print a matrix wider than the page " \
-                     "(show it with robotlab.printing.matrix)"
+                     "(show it with robotlab.course.printing.matrix)"
 
 
 def test_the_bare_check_detector():

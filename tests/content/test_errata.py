@@ -1,4 +1,4 @@
-"""The audit of the report (robotlab.errata): every proof holds, and the audit items cover
+"""The audit of the report (robotlab.course.errata): every proof holds, and the audit items cover
 every line of the listings (the transcriptions in robotlab_tools/report/listings/) and every
 display formula.
 
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from robotlab import errata, errata_proofs
+from robotlab.course import errata, errata_proofs
 from robotlab_tools import ROOT
 
 LISTING_DIR = ROOT / "robotlab_tools" / "report" / "listings"

@@ -1,4 +1,4 @@
-"""robotlab.exercises and the course's assignments, in-process: student ids and variants, the
+"""robotlab.course.exercises and the course's assignments, in-process: student ids and variants, the
 checks (right says right, wrong gives a hint), the answer hashes against independently computed
 answers, and every assignment's solution passing every check and hidden test in every variant."""
 
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import robotlab as rl
-from robotlab import exercises as ex
+from robotlab.course import exercises as ex
 from robotlab_tools import ROOT
 
 SOURCES = sorted((ROOT / "course" / "source").glob("*/*.ipynb"))
@@ -200,7 +200,7 @@ WRONG = {
     },
     "ik-trajectory": {
         "frame3": "def frame3_pose(x, y, psi, d4, theta5):\n    return x, y, psi",
-        "limits": "q_reach = arm.ik_tool(*target_reach, [2.5, 0.0], branch=-1)",
+        "limits": "q_reach = rl.ik_tool(arm, *target_reach, [2.5, 0.0], branch=-1)",
         "self-motion": "def self_motion(q):\n    return np.array([0, 0, 0, 1.0, 0])",
         "distance": "frame3_distance = np.hypot(x_corner, y_corner)",
     },
@@ -266,13 +266,13 @@ def hashed_answers() -> dict[str, tuple[int, list]]:
         "fk-singular": (3, [t % 180 for t in ex.VARIANTS["fk-singular"]]),
         "traj-quintic": (4, [10 / np.sqrt(3) * d / T**2 for d, T in ex.VARIANTS["traj-quintic"]]),
         "ikt-frame3": (4, [np.hypot(x - 9, y - 2.5) for x, y in ex.VARIANTS["ikt-frame3"]]),
-        "statics-gravity": (2, [rl.planar_2r(2, 1).joint_loads(
+        "statics-gravity": (2, [rl.joint_loads(rl.planar_2r(2, 1),
             np.radians([a, b]), [0, 9.81 * m, 0], frame="base")
             for m, a, b in ex.VARIANTS["statics-gravity"]]),
-        "statics-hand": (2, [rl.planar_2r(L1, L2).joint_loads([0, np.pi / 2], [fx, fy, 0],
+        "statics-hand": (2, [rl.joint_loads(rl.planar_2r(L1, L2), [0, np.pi / 2], [fx, fy, 0],
                                                               frame="base")
                              for L1, L2, fx, fy in ex.VARIANTS["statics-hand"]]),
-        "ik-branch": (3, [np.degrees(arm.ik_frame3(x, y, 0.0, branch=-1)[1])
+        "ik-branch": (3, [np.degrees(rl.ik_frame3(arm, x, y, 0.0, branch=-1)[1])
                           for x, y in ex.VARIANTS["ik-branch"]]),
     }
 
@@ -406,6 +406,6 @@ def test_the_left_elbow_is_the_negative_branch():
     """Task 4 of inverse-kinematics, by geometry: the elbow of branch -1 is left of the line."""
     arm = rl.report_arm()
     for x, y in ex.VARIANTS["ik-branch"]:
-        q = arm.ik_frame3(x, y, 0.0, branch=-1)
+        q = rl.ik_frame3(arm, x, y, 0.0, branch=-1)
         elbow = arm.frames([*q.tolist(), 0, 0])[2][:2, 3]
         assert x * elbow[1] - y * elbow[0] > 0

@@ -7,7 +7,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from robotlab import notebook
+from robotlab.course import notebook
 from robotlab_tools import ROOT
 
 NOTEBOOKS = ROOT / "notebooks"
@@ -60,7 +60,7 @@ def test_contents_lists_every_chapter_with_a_link():
 
 def test_the_star_import_gives_the_usual_names():
     namespace = {}
-    exec("from robotlab.notebook import *", namespace)  # what a first cell does
+    exec("from robotlab.course.notebook import *", namespace)  # what a first cell does
     assert {"np", "sp", "plt", "rl", "plotting", "tr", "widgets", "chapter"} <= set(namespace)
     assert namespace["tr"].tool_speed and namespace["rl"].report_arm
 
@@ -69,5 +69,5 @@ def test_the_star_import_gives_the_usual_names():
 def test_every_chapter_starts_with_the_one_line_set_up(chapter):
     cells = json.loads((NOTEBOOKS / f"{chapter.name}.ipynb").read_text(encoding="utf-8"))["cells"]
     first = "".join(next(c for c in cells if c["cell_type"] == "code")["source"])
-    assert first.startswith("from robotlab.notebook import *\n")
+    assert first.startswith("from robotlab.course.notebook import *\n")
     assert f"chapter({int(chapter.number)})" in first

@@ -6,9 +6,9 @@ import re
 import numpy as np
 import pytest
 
-from robotlab import quiz
-from robotlab.notebook import CHAPTERS
-from robotlab.questions import QUESTIONS
+from robotlab.course import quiz
+from robotlab.course.notebook import CHAPTERS
+from robotlab.course.questions import QUESTIONS
 from robotlab_tools import ROOT
 
 NOTEBOOKS = ROOT / "notebooks"

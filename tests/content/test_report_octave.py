@@ -1,6 +1,7 @@
 """The report's listings as GNU Octave runs them (``tests/fixtures/octave/``, written by
-``robotlab_tools/report/octave.py``) against their numpy transcription ``robotlab.report_code``, the
-figure replay ``robotlab.report_figures`` and robotlab's own kinematics.
+``robotlab_tools/report/octave.py``) against their numpy transcription
+``robotlab.course.report_code``, the figure replay ``robotlab.course.report_figures`` and
+robotlab's own kinematics.
 
 The fixture tests run everywhere. ``test_octave_reproduces_the_fixtures`` runs the listings
 in Octave again; it skips where Octave is not installed, except under CI (CI=true), where it
@@ -17,8 +18,8 @@ import numpy as np
 import pytest
 
 import robotlab as rl
-from robotlab import errata_proofs, report_code, report_figures
-from robotlab import trajectory as tr
+from robotlab.algorithms import trajectory as tr
+from robotlab.course import errata_proofs, report_code, report_figures
 from robotlab_tools.report import octave as octave_report
 
 ARRAYS, FIGURES = octave_report.load_fixtures()

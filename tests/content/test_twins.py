@@ -116,7 +116,7 @@ def test_committed_animations_are_the_same_on_every_run():
     import numpy as np
 
     import robotlab as rl
-    from robotlab import plotting
+    from robotlab.drawing import plotting
 
     arm = rl.planar_2r(L1=2, L2=1)
     t = np.linspace(0, 1, 5)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import robotlab as rl
-from robotlab import trajectory as tr
+from robotlab.algorithms import trajectory as tr
 from robotlab_tools import ROOT
 from robotlab_tools.testing.browser import (
     chromium,
@@ -97,7 +97,7 @@ def test_ik_explorer_follows_the_target(page, lab):
     x_slider = slider(panel, "x [m]")
     press(x_slider, "ArrowRight", 5)  # 0.1 m a step: 5.0 -> 5.5
     arm = rl.report_arm()
-    expected = [np.degrees(arm.ik_frame3(5.5, 9.0, np.radians(30), b)) for b in (1, -1)]
+    expected = [np.degrees(rl.ik_frame3(arm, 5.5, 9.0, np.radians(30), b)) for b in (1, -1)]
     text = "<br>".join(f"branch {b:+d}: θ = ({', '.join(f'{v:.2f}' for v in q)})°"
                        for b, q in zip((1, -1), expected, strict=True))
     expect(panel.locator(".ik-solutions").first).to_have_text(text.replace("<br>", ""),
@@ -118,10 +118,10 @@ def test_statics_explorer_follows_the_force(page, lab):
         return ", ".join(f"l{i + 1} = {v + 0.0:.3f}" for i, v in enumerate(loads))
 
     loads = panel.locator(".joint-loads").first
-    expect(loads).to_have_text(shown(arm.joint_loads(q, [2, 10, 0], frame="base")),
+    expect(loads).to_have_text(shown(rl.joint_loads(arm, q, [2, 10, 0], frame="base")),
                                timeout=60_000)
     panel.locator(".widget-toggle-buttons button", has_text="tool").first.click()
-    expect(loads).to_have_text(shown(arm.joint_loads(q, [2, 10, 0], frame="tool")),
+    expect(loads).to_have_text(shown(rl.joint_loads(arm, q, [2, 10, 0], frame="tool")),
                                timeout=60_000)
 
 

@@ -1,5 +1,5 @@
 """The instructor's manual grading in a real browser: nbgrader's formgrader in JupyterLab
-(headless Chromium driven by Playwright, as tests/test_browser.py).
+(headless Chromium driven by Playwright, as tests/system/test_browser.py).
 
 A class's forward-kinematics submissions are autograded through the sandbox; then the
 instructor opens JupyterLab in the course folder, Nbgrader -> Formgrader, Manual Grading, the

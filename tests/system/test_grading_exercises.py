@@ -24,7 +24,7 @@ from graded_course import ROOT, answer_cells, graded_cells, released_course, sub
 from test_exercises import FAKE_CIRCLE, FAKE_SYNC, WRONG
 
 import robotlab as rl
-from robotlab import exercises as ex
+from robotlab.course import exercises as ex
 from robotlab_tools.editions.student import FORBIDDEN, INSTRUCTOR_PLUGINS, student_edition
 from robotlab_tools.grading import autograde, course_folder
 from robotlab_tools.grading.solutions import SOLUTIONS_ID, solutions

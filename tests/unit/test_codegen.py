@@ -1,4 +1,4 @@
-"""robotlab.codegen's evaluators against numpy's and Python's own functions: the batch's sines
+"""robotlab.core.codegen's evaluators against numpy's and Python's own functions: the batch's sines
 and cosines from half-angle tangents, the signless atan2, the simplifications of Largest."""
 
 import math
@@ -9,7 +9,7 @@ import sympy as sp
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from robotlab.codegen import Angle, Kernel, Largest, Wrap
+from robotlab.core.codegen import Angle, Kernel, Largest, Wrap
 
 X, Y = sp.symbols("x y")
 SPECIAL = [0.0, -0.0, np.pi, -np.pi, np.pi / 2, -np.pi / 2, 3 * np.pi / 2, 1e-300, 5e-324,
@@ -73,14 +73,15 @@ def test_largest_drops_a_zero_beside_a_nonnegative_argument():
 def test_the_2r_closed_form_lambdifies_with_numpy_and_is_zero_at_the_origin():
     """planar_2r_expressions is public sympy: sympy's own lambdify (numpy) evaluates it without
     robotlab's kernel names, as the kernels do; theta1 at the origin is the number 0."""
-    from robotlab import ik, report_arm
+    from robotlab import report_arm
+    from robotlab.algorithms import ik
 
     x, y = sp.symbols("x y", real=True)
     theta1, theta2, _ = ik.planar_2r_expressions(x, y, 1, 8, 8)
     rng = np.random.default_rng(4)
     px, py = rng.uniform(-11, 11, (2, 50))
     angles = np.c_[sp.lambdify((x, y), [theta1, theta2], "numpy")(px, py)].T
-    np.testing.assert_allclose(angles, report_arm().ik_frame3(px, py, 0.0)[:, :2], atol=1e-12)
+    np.testing.assert_allclose(angles, ik.ik_frame3(report_arm(), px, py, 0.0)[:, :2], atol=1e-12)
     # and, independently of robotlab's kernels, the elbow's end is the target (by hand)
     reach = np.hypot(px, py) <= 16
     elbow_end = 8 * np.exp(1j * angles[:, 0]) + 8 * np.exp(1j * angles.sum(axis=1))

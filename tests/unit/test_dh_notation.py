@@ -15,7 +15,7 @@ def test_a_rotation_and_a_translation_commute_along_one_axis_only():
 
 
 def test_the_link_transforms_last_column_is_the_origin_a_minus_s_alpha_d_c_alpha_d():
-    column = rl.link_transform(alpha, a, theta, d)[:3, 3]
+    column = rl.link_transform(alpha, a, d, theta)[:3, 3]
     assert sp.simplify(column - sp.Matrix([a, -sp.sin(alpha) * d, sp.cos(alpha) * d])) == \
         sp.zeros(3, 1)
 

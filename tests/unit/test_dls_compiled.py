@@ -8,9 +8,9 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import robotlab as rl
-from robotlab import dls
-from robotlab.codegen import Kernel, Wrap, wrap_batch
-from robotlab.poses import planar_error, planar_target, pose_error, wrap
+from robotlab.algorithms import dls
+from robotlab.core.codegen import Kernel, Wrap, wrap_batch
+from robotlab.core.poses import planar_error, planar_target, pose_error, wrap
 
 
 def reference_solve(arm, target, q0, task, damping=1e-2, null_gain=0.1, tol=1e-10,

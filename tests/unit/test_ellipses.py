@@ -1,6 +1,6 @@
 """Velocity (manipulability) and force ellipses: a hand case (the 2R arm, det J = L1 L2 s2)
 and the velocity/force duality over random postures, each ellipse checked against the
-eigen-decomposition of J J^T (and its inverse), which robotlab.ellipses does not use."""
+eigen-decomposition of J J^T (and its inverse), which robotlab.algorithms.ellipses does not use."""
 
 import numpy as np
 import pytest
@@ -9,8 +9,9 @@ from hypothesis import strategies as st
 from strategies import angles, joint_values
 
 import robotlab as rl
-from robotlab import ellipses
-from robotlab import trajectory as tr
+from robotlab.algorithms import ellipses
+from robotlab.algorithms import trajectory as tr
+from robotlab.course.ellipse_figures import plot_ellipses
 
 
 @given(st.floats(0.1, 3), st.floats(0.1, 3), angles, angles)
@@ -100,7 +101,7 @@ def test_bad_jacobians_are_refused_with_the_reason():
 def test_plot_ellipses_draws_one_panel_per_posture_on_common_limits():
     arm = rl.report_arm()
     Q = tr.report_program().positions([2.5, 7.5, 12.5, 17.5])
-    fig = ellipses.plot_ellipses(arm, Q, ["a", "b", "c", "d"], columns=3)
+    fig = plot_ellipses(arm, Q, ["a", "b", "c", "d"], columns=3)
     shown = [ax for ax in fig.axes if ax.get_visible()]
     assert [ax.get_title() for ax in shown] == ["a", "b", "c", "d"]
     assert len({ax.get_xlim() for ax in shown}) == 1

@@ -163,7 +163,7 @@ def test_at_a_singular_posture_a_combination_of_moving_and_turning_is_lost():
     v_x = 4 w_z: the v_x row [4 4 4 0 4] is not zero (theta5 moves the tool along X0), the
     tool point moves every way (mu = sqrt(det J_v J_v^T) > 0), only not along X0 without
     turning. mu = 0 needs the tool on l too (sin theta5 = 0), as at the report's q = 0."""
-    from robotlab import ellipses
+    from robotlab.algorithms import ellipses
 
     arm = rl.report_arm()
     planar = arm.jacobian(np.array([0, 0, 0, 0, np.pi / 2]))[[0, 1, 5]]

@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 from strategies import joint_values
 
 import robotlab as rl
-from robotlab import freebody
-from robotlab.statics import LinkMasses
+from robotlab.algorithms.statics import LinkMasses
+from robotlab.drawing import freebody
 
 ARM = rl.report_arm()
 MASSES = LinkMasses(masses=[5.0, 4.0, 3.0, 1.5, 1.0],

@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 
 import robotlab as rl
-from robotlab import ik, ik_figures
-from robotlab import widgets as w
-from robotlab.arms import with_joint_limits
+from robotlab.algorithms import ik
+from robotlab.core.arms import with_joint_limits
+from robotlab.course import ik_figures
+from robotlab.drawing import widgets as w
 
 ARM = rl.report_arm()
 RNG = np.random.default_rng(4)
@@ -26,7 +27,7 @@ def reachable_targets(count: int, outer: float = 15.5, inner: float = 0.5) -> np
 def test_elbow_up_is_left_of_the_line_from_the_base_to_the_target():
     for x, y in reachable_targets(50):
         for branch in (-1, 1):
-            q = ARM.ik_frame3(x, y, 0.0, branch)
+            q = rl.ik_frame3(ARM, x, y, 0.0, branch)
             elbow = ARM.frames(np.r_[q, 0, 0])[2, :2, 3]
             side = np.sign(x * elbow[1] - y * elbow[0])  # > 0: left of base -> target
             assert side == (1 if ik.elbow_name(branch) == "elbow up" else -1)
@@ -39,15 +40,15 @@ def test_limits_are_set_by_joint_name_and_checked_by_the_whole_arm_solver():
     assert [j.limits for j in limited.dh.joints] == [None, (0.0, np.radians(150)), None,
                                                     (0.0, 5.0), None]
     assert ARM.dh.joints[1].limits is None  # the original arm is unchanged
-    q = limited.ik_tool_auto(10.0, 5.0, 0.3, branch=1)
+    q = rl.ik_tool_auto(limited, 10.0, 5.0, 0.3, branch=1)
     np.testing.assert_allclose(limited.fk(q)[:2, 3], [10, 5], atol=1e-9)
     with pytest.raises(ValueError, match=r"theta2 = .* is outside its joint limits \[0, 2.61799\]"):
-        limited.ik_tool_auto(10.0, 5.0, 0.3, branch=-1)
+        rl.ik_tool_auto(limited, 10.0, 5.0, 0.3, branch=-1)
     both = with_joint_limits(ARM, theta1=(-np.pi / 2, np.pi / 2), theta2=(0.0, np.radians(150)))
     # elbow up: theta2 = -90 deg by the policy, theta1 = 101.25 deg; the refusal names both
     with pytest.raises(ValueError, match=r"theta1 = 1\.767.* \[-1\.5708, 1\.5708\] and "
                                          r"theta2 = -1\.5707.* \[0, 2\.61799\]"):
-        both.ik_tool_auto(10.0, 5.0, 0.3, branch=-1)
+        rl.ik_tool_auto(both, 10.0, 5.0, 0.3, branch=-1)
     with pytest.raises(ValueError, match="no joint named theta9; the joints are theta1, theta2"):
         with_joint_limits(ARM, theta9=(0, 1))
 
@@ -74,7 +75,7 @@ def test_branches_within_limits_agree_with_the_solutions_checked_one_by_one():
     for (x, y), angle, row in zip(targets, phi, within, strict=True):
         for column, branch in enumerate((1, -1)):
             try:
-                q = ARM.ik_frame3(x, y, angle, branch)
+                q = rl.ik_frame3(ARM, x, y, angle, branch)
             except rl.UnreachableError:
                 assert not row[column]
                 continue
@@ -104,7 +105,7 @@ def test_elbow_picture_has_one_elbow_a_panel_and_the_target_on_top():
         links = [line for line in ax.lines if line.get_color() == ik_figures.BRANCH_COLORS[branch]]
         chain = links[0].get_xydata()  # base, frame 1, the elbow, frame 3 (the 2R chain)
         np.testing.assert_allclose(chain[-1], target[:2], atol=1e-9)
-        q = ARM.ik_frame3(*target, branch=branch)
+        q = rl.ik_frame3(ARM, *target, branch=branch)
         np.testing.assert_allclose(chain[-2], 8 * np.array([np.cos(q[0]), np.sin(q[0])]))
         star = next(line for line in ax.lines if line.get_marker() == "*")
         assert star.get_xydata().tolist() == [list(target[:2])]
@@ -131,7 +132,7 @@ def test_triangle_picture_is_the_law_of_cosines_and_theta1_is_gamma_minus_beta()
     # The interior angle at the elbow, from the drawing, and the law of cosines with it.
     inner = np.arccos((base - elbow) @ (end - elbow) / 64)
     assert 64 + 64 - 2 * 64 * np.cos(inner) == pytest.approx(13**2)
-    theta1, theta2 = ARM.ik_frame3(5.0, 12.0, 0.0, branch=1)[:2]
+    theta1, theta2 = rl.ik_frame3(ARM, 5.0, 12.0, 0.0, branch=1)[:2]
     assert inner == pytest.approx(np.pi - theta2)
     # The right triangle over link 1's line: legs L1 + L2 cos theta2 and L2 sin theta2.
     (legs,) = [line.get_xydata() for line in ax.lines if line.get_linestyle() == "--"]

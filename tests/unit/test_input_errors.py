@@ -157,7 +157,7 @@ def test_table_subs_needs_a_dict():
 ])
 def test_joint_values_of_wrong_type(q, error, message):
     arm = rl.report_arm()
-    for call in (arm.fk, arm.frames, arm.jacobian, lambda q: arm.joint_loads(q, [1, 0, 0])):
+    for call in (arm.fk, arm.frames, arm.jacobian, lambda q: rl.joint_loads(arm, q, [1, 0, 0])):
         with pytest.raises(error, match=message):
             call(q)
 
@@ -174,11 +174,11 @@ ARM = rl.report_arm()
 
 
 @pytest.mark.parametrize("call", [
-    lambda check: ARM.ik_tool(10.0, 5.0, 0.3, [9.0, 0.0], check_limits=check),
-    lambda check: ARM.ik_tool(10.0, 5.0, 0.3, [-1.0, 0.0], check_limits=check),
-    lambda check: ARM.ik_tool([10.0, 9.0], 5.0, 0.3, [[2.0, 0.0], [9.0, 0.0]],
+    lambda check: rl.ik_tool(ARM, 10.0, 5.0, 0.3, [9.0, 0.0], check_limits=check),
+    lambda check: rl.ik_tool(ARM, 10.0, 5.0, 0.3, [-1.0, 0.0], check_limits=check),
+    lambda check: rl.ik_tool(ARM, [10.0, 9.0], 5.0, 0.3, [[2.0, 0.0], [9.0, 0.0]],
                               check_limits=check),
-    lambda check: ARM.ik_tool_auto(10.0, 5.0, 0.3, fixed=[9.0], check_limits=check),
+    lambda check: rl.ik_tool_auto(ARM, 10.0, 5.0, 0.3, fixed=[9.0], check_limits=check),
 ])
 def test_redundant_joints_outside_their_limits(call):
     with pytest.raises(ValueError, match=r"d4 = (9|-1)( \(at index \(1,\)\))? is outside its "
@@ -203,21 +203,21 @@ def test_solve_ik_refuses_a_non_rigid_target():
 
 
 @pytest.mark.parametrize(("call", "error", "message"), [
-    (lambda: ARM.ik_frame3("5", 0, 0), TypeError, "x must be numbers.*'5'"),
-    (lambda: ARM.ik_frame3(5, [1, None], 0.1), ValueError, "y must be finite; got None"),
-    (lambda: ARM.ik_frame3(5, 1, [0, None]), ValueError, "phi must be finite; got None"),
-    (lambda: ARM.ik_frame3(10**400, 0, 0), ValueError, "x must fit a float"),
-    (lambda: ARM.ik_frame3([1, 2, 3], [1, 2], 0), ValueError,
+    (lambda: rl.ik_frame3(ARM, "5", 0, 0), TypeError, "x must be numbers.*'5'"),
+    (lambda: rl.ik_frame3(ARM, 5, [1, None], 0.1), ValueError, "y must be finite; got None"),
+    (lambda: rl.ik_frame3(ARM, 5, 1, [0, None]), ValueError, "phi must be finite; got None"),
+    (lambda: rl.ik_frame3(ARM, 10**400, 0, 0), ValueError, "x must fit a float"),
+    (lambda: rl.ik_frame3(ARM, [1, 2, 3], [1, 2], 0), ValueError,
      r"x, y and phi must have shapes that broadcast together; got x \(3,\), y \(2,\)"),
-    (lambda: ARM.ik_frame3([[1, 2, "a"]]), TypeError, "targets must be numbers"),
-    (lambda: ARM.ik_tool(10, "5", 0, [1, 0]), TypeError, "y must be numbers"),
-    (lambda: ARM.ik_tool(10, 5, 0, [1, None]), ValueError, "rest must be finite; got None"),
-    (lambda: ARM.ik_tool(10, 5, 0, [10**400, 0]), ValueError, "rest must fit a float"),
-    (lambda: ARM.ik_tool([10, 9, 8], 5, 0, [[1, 0], [2, 0]]), ValueError,
+    (lambda: rl.ik_frame3(ARM, [[1, 2, "a"]]), TypeError, "targets must be numbers"),
+    (lambda: rl.ik_tool(ARM, 10, "5", 0, [1, 0]), TypeError, "y must be numbers"),
+    (lambda: rl.ik_tool(ARM, 10, 5, 0, [1, None]), ValueError, "rest must be finite; got None"),
+    (lambda: rl.ik_tool(ARM, 10, 5, 0, [10**400, 0]), ValueError, "rest must fit a float"),
+    (lambda: rl.ik_tool(ARM, [10, 9, 8], 5, 0, [[1, 0], [2, 0]]), ValueError,
      r"rest of shape \(2, 2\) does not fit targets of shape \(3,\)"),
-    (lambda: ARM.ik_tool_auto(10, 5, None), TypeError, "psi must be numbers"),
-    (lambda: ARM.ik_tool_auto(10, 5, 0, fixed="2"), TypeError, "fixed must be numbers"),
-    (lambda: ARM.ik_tool_auto(10, 5, 0, fixed=[1, 2]), ValueError,
+    (lambda: rl.ik_tool_auto(ARM, 10, 5, None), TypeError, "psi must be numbers"),
+    (lambda: rl.ik_tool_auto(ARM, 10, 5, 0, fixed="2"), TypeError, "fixed must be numbers"),
+    (lambda: rl.ik_tool_auto(ARM, 10, 5, 0, fixed=[1, 2]), ValueError,
      r"fixed must hold the 1 joints after frame 3 \(d4\)"),
     (lambda: rl.solve_ik(ARM, "pose"), TypeError, "target must be numbers"),
     (lambda: rl.solve_ik(ARM, (1, 2, 10**400), task="planar"), ValueError,
@@ -239,8 +239,8 @@ def test_ik_arguments_of_the_wrong_kind(call, error, message):
 def test_out_of_reach_message_gives_the_exact_distance():
     with pytest.raises(rl.UnreachableError, match=r"target \(16.000000001, 0\) is 16.000000001 "
                                                   r"from the base.*0 <= r <= 16"):
-        ARM.ik_frame3(16 + 1e-9, 0, 0)
+        rl.ik_frame3(ARM, 16 + 1e-9, 0, 0)
     with pytest.raises(rl.UnreachableError, match=r"first at index \(1,\): 16.000000001 from"):
-        ARM.ik_frame3([1, 16 + 1e-9], 0, 0)
+        rl.ik_frame3(ARM, [1, 16 + 1e-9], 0, 0)
     with pytest.raises(rl.UnreachableError, match=r"target \(12, 11\) is 16.2788 from the base"):
-        ARM.ik_frame3(12, 11, 0)  # as many digits as it needs, and no more
+        rl.ik_frame3(ARM, 12, 11, 0)  # as many digits as it needs, and no more

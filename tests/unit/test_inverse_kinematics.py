@@ -7,9 +7,9 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import robotlab as rl
-from robotlab import ik
-from robotlab import report_code as report
-from robotlab import trajectory as tr
+from robotlab.algorithms import ik
+from robotlab.algorithms import trajectory as tr
+from robotlab.course import report_code as report
 
 ARM = rl.report_arm()
 coords = st.floats(-16.5, 16.5, allow_nan=False)
@@ -28,16 +28,16 @@ def test_frame3_pose_is_the_hand_derived_fk(t1, t2, t3):
     for q in ([t1, t2, t3], [t1, t2, t3, 4.0, 1.0]):
         x, y, phi = ik.frame3_pose(ARM, q)
         np.testing.assert_allclose([x, y], expected, atol=1e-12)
-        assert abs(ik.wrap(phi - (t1 + t2 + t3))) < 1e-12
+        assert abs(rl.wrap(phi - (t1 + t2 + t3))) < 1e-12
 
 
 @given(coords, coords, angles, st.sampled_from([1, -1]))
 def test_fk_of_ik_frame3_is_the_target(x, y, phi, branch):
     assume(np.hypot(x, y) <= 16)
-    q3 = ARM.ik_frame3(x, y, phi, branch)
+    q3 = rl.ik_frame3(ARM, x, y, phi, branch)
     gx, gy, gphi = frame3_pose(ARM, np.r_[q3, 0, 0])
     np.testing.assert_allclose([gx, gy], [x, y], atol=1e-9)
-    assert abs(ik.wrap(gphi - phi)) < 1e-9
+    assert abs(rl.wrap(gphi - phi)) < 1e-9
     assert np.sin(q3[1]) * branch >= -1e-9  # the branch is the sign of theta2 (pi: both)
 
 
@@ -49,41 +49,42 @@ def test_exact_at_the_outer_and_inner_boundary(direction, L1, L2):
     arm = rl.planar_3r(L1, L2, 1)
     for r, theta2 in ((L1 + L2, 0.0), (abs(L1 - L2), np.pi)):
         x, y = r * np.cos(direction), r * np.sin(direction)
-        up, down = arm.ik_frame3(x, y, 0.3, +1), arm.ik_frame3(x, y, 0.3, -1)
+        up, down = rl.ik_frame3(arm, x, y, 0.3, +1), rl.ik_frame3(arm, x, y, 0.3, -1)
         for q in (up, down):
-            assert abs(ik.wrap(q[1] - theta2)) < 1e-6
+            assert abs(rl.wrap(q[1] - theta2)) < 1e-6
             gx, gy, _ = frame3_pose(arm, q)
             np.testing.assert_allclose([gx, gy], [x, y], atol=1e-6)
         if theta2 == 0.0:
-            np.testing.assert_allclose(ik.wrap(up - down), 0, atol=1e-7)
+            np.testing.assert_allclose(rl.wrap(up - down), 0, atol=1e-7)
 
 
 def test_origin_is_defined():
-    q = ARM.ik_frame3(0, 0, 0.5)
-    np.testing.assert_allclose(q, [0, np.pi, ik.wrap(0.5 - np.pi)], atol=1e-12)
+    q = rl.ik_frame3(ARM, 0, 0, 0.5)
+    np.testing.assert_allclose(q, [0, np.pi, rl.wrap(0.5 - np.pi)], atol=1e-12)
 
 
 def test_vectorized_equals_scalar_and_shapes():
     rng = np.random.default_rng(5)
     r, a = rng.uniform(0, 16, 200), rng.uniform(-np.pi, np.pi, 200)
     targets = np.stack([r * np.cos(a), r * np.sin(a), rng.uniform(-3, 3, 200)], axis=-1)
-    batch = ARM.ik_frame3(targets, branch=-1)
+    batch = rl.ik_frame3(ARM, targets, branch=-1)
     assert batch.shape == (200, 3)
-    np.testing.assert_allclose(batch, [ARM.ik_frame3(*t, branch=-1) for t in targets], atol=1e-12)
-    assert ARM.ik_frame3(targets.reshape(20, 10, 3)).shape == (20, 10, 3)
+    singles = [rl.ik_frame3(ARM, *t, branch=-1) for t in targets]
+    np.testing.assert_allclose(batch, singles, atol=1e-12)
+    assert rl.ik_frame3(ARM, targets.reshape(20, 10, 3)).shape == (20, 10, 3)
 
 
 def test_unreachable_targets_raise_with_distance_and_mask():
     message = r"target \(20, 0\) is 20 from the base.*0 <= r <= 16"
     with pytest.raises(rl.UnreachableError, match=message):
-        ARM.ik_frame3(20, 0, 0)
+        rl.ik_frame3(ARM, 20, 0, 0)
     with pytest.raises(rl.UnreachableError, match=r"2 of 4 targets are unreachable") as info:
-        ARM.ik_frame3([1, 17, 3, 30], [0, 0, 0, 0], 0)
+        rl.ik_frame3(ARM, [1, 17, 3, 30], [0, 0, 0, 0], 0)
     assert info.value.mask.tolist() == [False, True, False, True]
     assert isinstance(info.value, ValueError)
     arm = rl.planar_3r(3, 1, 1)
     with pytest.raises(rl.UnreachableError, match="2 <= r <= 4"):
-        arm.ik_frame3(1, 0, 0)
+        rl.ik_frame3(arm, 1, 0, 0)
 
 
 @pytest.mark.parametrize(("args", "message"), [
@@ -92,14 +93,14 @@ def test_unreachable_targets_raise_with_distance_and_mask():
 ])
 def test_bad_targets(args, message):
     with pytest.raises(ValueError, match=message):
-        ARM.ik_frame3(*args)
+        rl.ik_frame3(ARM, *args)
     with pytest.raises(ValueError, match="branch must be"):
-        ARM.ik_frame3(1, 1, 0, branch=2)
+        rl.ik_frame3(ARM, 1, 1, 0, branch=2)
 
 
 def test_ik_frame3_needs_a_planar_start():
     with pytest.raises(ValueError, match="planar RRR chain"):
-        rl.puma560().ik_frame3(0.1, 0.1, 0)
+        rl.ik_frame3(rl.puma560(), 0.1, 0.1, 0)
 
 
 def test_rectangle_round_trip_both_branches():
@@ -108,10 +109,10 @@ def test_rectangle_round_trip_both_branches():
     xy = np.array([report.rectangle_ladder(ti) for ti in t])
     np.testing.assert_allclose(tr.report_rectangle().positions(t), xy, atol=1e-12)
     for branch in (1, -1):
-        q3 = ARM.ik_frame3(xy[:, 0], xy[:, 1], 0.0, branch)
+        q3 = rl.ik_frame3(ARM, xy[:, 0], xy[:, 1], 0.0, branch)
         gx, gy, gphi = frame3_pose(ARM, np.c_[q3, np.zeros((len(t), 2))])
         assert np.abs(np.c_[gx, gy] - xy).max() < 1e-9
-        assert np.abs(ik.wrap(gphi)).max() < 1e-9
+        assert np.abs(rl.wrap(gphi)).max() < 1e-9
 
 
 @given(st.floats(-3, 3), st.floats(-3, 3), st.floats(-3, 3), st.floats(0, 5), st.floats(-3, 3),
@@ -119,16 +120,16 @@ def test_rectangle_round_trip_both_branches():
 def test_ik_tool_round_trip(t1, t2, t3, d4, t5, branch):
     T = ARM.fk([t1, t2, t3, d4, t5])
     psi = np.arctan2(T[1, 0], T[0, 0])
-    q = ARM.ik_tool(T[0, 3], T[1, 3], psi, [d4, t5], branch)
+    q = rl.ik_tool(ARM, T[0, 3], T[1, 3], psi, [d4, t5], branch)
     np.testing.assert_allclose(ARM.fk(q), T, atol=1e-9)
     np.testing.assert_allclose(q[3:], [d4, t5])
 
 
 def test_ik_tool_unreachable_names_the_chosen_joints():
     with pytest.raises(rl.UnreachableError, match="for the chosen d4, theta5"):
-        ARM.ik_tool(30, 0, 0, [0, 0])
+        rl.ik_tool(ARM, 30, 0, 0, [0, 0])
     with pytest.raises(ValueError, match=r"2 joints after frame 3 \(d4, theta5\)"):
-        ARM.ik_tool(1, 0, 0, [0, 0, 0])
+        rl.ik_tool(ARM, 1, 0, 0, [0, 0, 0])
 
 
 def test_dls_reaches_random_reachable_poses_within_limits():
@@ -146,12 +147,12 @@ def test_track_path_follows_the_rectangle_and_names_a_failing_target():
     t = np.linspace(0, 20, 41)
     xy = tr.report_rectangle().positions(t)
     targets = np.c_[xy, np.zeros(len(t))]
-    path = ik.track_path(ARM, targets, q0=[0.5, 1.0, 1.0, 2.5, 0.0])
+    path = rl.track_path(ARM, targets, q0=[0.5, 1.0, 1.0, 2.5, 0.0])
     np.testing.assert_allclose(ARM.fk(path.q)[:, :2, 3], xy, atol=1e-8)
-    assert np.abs(ik.wrap(ik.planar_angle(ARM.fk(path.q)))).max() < 1e-8
+    assert np.abs(rl.wrap(rl.planar_angle(ARM.fk(path.q)))).max() < 1e-8
     assert path.iterations.shape == (41,) and ((path.q[:, 3] >= 0) & (path.q[:, 3] <= 5)).all()
     with pytest.raises(rl.UnreachableError, match="target 1 of the path: did not converge"):
-        ik.track_path(ARM, [(5, 3, 0), (40, 0, 0)], q0=[0.5, 1.0, 1.0, 2.5, 0.0], max_iter=30)
+        rl.track_path(ARM, [(5, 3, 0), (40, 0, 0)], q0=[0.5, 1.0, 1.0, 2.5, 0.0], max_iter=30)
 
 
 def test_dls_spatial_arm_and_failure_message():
@@ -184,9 +185,9 @@ def test_symbolic_closed_form_equals_numeric():
         theta2 = sp.atan2(branch * sp.sqrt(1 - k**2), k)
         theta1 = sp.atan2(y, x) - sp.atan2(8 * sp.sin(theta2), 8 + 8 * sp.cos(theta2))
         for px, py in [(3, 4), (-5, 9), (10, -2)]:
-            q = ARM.ik_frame3(px, py, 0, branch)
+            q = rl.ik_frame3(ARM, px, py, 0, branch)
             assert float(theta2.subs({x: px, y: py})) == pytest.approx(q[1], abs=1e-12)
-            theta1_value = float(ik.wrap(float(theta1.subs({x: px, y: py}))))
+            theta1_value = float(rl.wrap(float(theta1.subs({x: px, y: py}))))
             assert theta1_value == pytest.approx(q[0], abs=1e-12)
 
 
@@ -203,8 +204,8 @@ def test_the_plus_half_angle_root_of_theta1_is_elbow_up(length2):
     c = (radius**2 + 64 - length2**2) / 16
     for sign, branch in ((1, -1), (-1, 1)):
         half_angle = 2 * np.arctan((y + sign * np.sqrt(radius**2 - c**2)) / (x + c))
-        np.testing.assert_allclose(ik.wrap(half_angle - arm.ik_frame3(x, y, 0.0, branch)[..., 0]),
-                                   0, atol=1e-9)
+        theta1 = rl.ik_frame3(arm, x, y, 0.0, branch)[..., 0]
+        np.testing.assert_allclose(rl.wrap(half_angle - theta1), 0, atol=1e-9)
 
 
 def test_self_collisions():
@@ -231,7 +232,7 @@ def test_ik_tool_auto_reaches_every_reachable_pose_with_full_stroke():
     Q = rng.uniform([-np.pi] * 3 + [0, -np.pi], [np.pi] * 3 + [5, np.pi], size=(500, 5))
     poses = ARM.fk(Q)
     psi = np.arctan2(poses[:, 1, 0], poses[:, 0, 0])
-    q = ARM.ik_tool_auto(poses[:, 0, 3], poses[:, 1, 3], psi, fixed=[5.0])
+    q = rl.ik_tool_auto(ARM, poses[:, 0, 3], poses[:, 1, 3], psi, fixed=[5.0])
     np.testing.assert_allclose(ARM.fk(q), poses, atol=1e-9)
     r3 = np.linalg.norm(ARM.frames(q)[:, 3, :2, 3], axis=-1)
     on_policy = np.isclose(np.abs(q[:, 1]), np.pi / 2)
@@ -240,18 +241,18 @@ def test_ik_tool_auto_reaches_every_reachable_pose_with_full_stroke():
 
 
 def test_ik_tool_auto_default_and_errors():
-    q = ARM.ik_tool_auto(10.0, 5.0, 0.3)
+    q = rl.ik_tool_auto(ARM, 10.0, 5.0, 0.3)
     assert q[3] == 2.5  # the middle of the slide's stroke
     np.testing.assert_allclose(ARM.fk(q)[:2, 3], [10, 5], atol=1e-9)
     with pytest.raises(rl.UnreachableError, match="for the given d4"):
-        ARM.ik_tool_auto(26.0, 0.0, 0.0, fixed=[2.5])  # beyond 16 + sqrt(5^2 + 2.5^2) + 4
-    q = ARM.ik_tool_auto(26.0, 0.0, 0.0)  # d4 = 2.5 misses it: the slide is searched
-    np.testing.assert_allclose(ARM.fk(q), ik.planar_target(26.0, 0.0, 0.0), atol=1e-9)
+        rl.ik_tool_auto(ARM, 26.0, 0.0, 0.0, fixed=[2.5])  # beyond 16 + sqrt(5^2 + 2.5^2) + 4
+    q = rl.ik_tool_auto(ARM, 26.0, 0.0, 0.0)  # d4 = 2.5 misses it: the slide is searched
+    np.testing.assert_allclose(ARM.fk(q), rl.planar_target(26.0, 0.0, 0.0), atol=1e-9)
     assert q[3] == 5.0  # the longest reach, frame 3 as near sqrt(128) as it can be
     # Beyond 16 + sqrt(5^2 + 5^2) + 4 = 27.07 nothing reaches: how near frame 3 comes is said.
     with pytest.raises(rl.UnreachableError, match=r"no joints within the limits reach the tool "
                        r"pose: over d4 in \[0, 5\] and every theta5, frame 3 comes no nearer to "
                        r"the base than 16.9289; frame 3 reaches distances 0 <= r <= 16"):
-        ARM.ik_tool_auto(28.0, 0.0, 0.0)
+        rl.ik_tool_auto(ARM, 28.0, 0.0, 0.0)
     with pytest.raises(ValueError, match="at least 4 joints"):
-        rl.planar_3r().ik_tool_auto(1.0, 1.0, 0.0)
+        rl.ik_tool_auto(rl.planar_3r(), 1.0, 1.0, 0.0)

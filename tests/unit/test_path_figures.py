@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import robotlab as rl
-from robotlab import path_figures as pf
-from robotlab import trajectory as tr
+from robotlab.algorithms import trajectory as tr
+from robotlab.course import path_figures as pf
 
 ARM = rl.report_arm()
 T = np.linspace(0, 20, 401)
@@ -43,7 +43,7 @@ def test_figure_5_marks_the_corners_and_the_travel_direction():
 
 
 def test_a_held_joint_is_drawn_on_its_whole_range_and_says_so():
-    q = ARM.ik_tool(XY[:, 0], XY[:, 1], 0.0, [2.5, 0.0])
+    q = rl.ik_tool(ARM, XY[:, 0], XY[:, 1], 0.0, [2.5, 0.0])
     fig = pf.joint_panels(ARM, T, q)
     d4, theta5 = fig.axes[3], fig.axes[4]
     assert d4.get_ylim() == pytest.approx((-0.5, 5.5))  # the stroke [0, 5] with a margin
@@ -64,7 +64,7 @@ def test_comparisons_get_a_legend_and_unwrapped_angles():
 
 
 def test_postures_are_small_multiples_on_common_limits_with_the_path():
-    q = ARM.ik_tool(XY[::100, 0], XY[::100, 1], 0.0, [2.5, 0.0])
+    q = rl.ik_tool(ARM, XY[::100, 0], XY[::100, 1], 0.0, [2.5, 0.0])
     fig = pf.posture_grid(ARM, q, [f"{k}" for k in range(len(q))], path=XY, columns=4)
     panels = [ax for ax in fig.axes if ax.get_visible()]
     assert len(panels) == len(q)
@@ -89,10 +89,10 @@ def test_the_slide_guide_of_the_key_is_drawn_at_frame_3_s_origin():
 
 
 def test_tool_paths_side_by_side_draw_each_motion_with_the_line():
-    from robotlab import resolved_rate as rr
+    from robotlab.algorithms import resolved_rate as rr
 
     a, b = (10.0, -10.0, -0.5), (-5.0, 15.0, np.pi / 2)
-    q_a, q_b = ARM.ik_tool_auto(*a), ARM.ik_tool_auto(*b)
+    q_a, q_b = rl.ik_tool_auto(ARM, *a), rl.ik_tool_auto(ARM, *b)
     fig = pf.tool_paths(ARM, {"joint": rr.joint_interpolation(q_a, q_b, 50),
                               "line": rr.follow_line(ARM, a, b, q_a, steps=50).q},
                         line=[a, b])

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 import robotlab as rl
-from robotlab import plotting as pl
-from robotlab import trajectory as tr
+from robotlab.algorithms import trajectory as tr
+from robotlab.drawing import plotting as pl
 
 
 @pytest.fixture(autouse=True)
@@ -159,7 +159,7 @@ def test_task_path_and_postures():
     np.testing.assert_allclose(x_axis.lines[0].get_ydata(), xy[:, 0])
     np.testing.assert_allclose(path.lines[-1].get_xydata(), [[1, 5]])  # the start, marked
     arm = rl.report_arm()
-    Q = [[*arm.ik_frame3(5, 9, 0.5, b), 2.0, 0.0] for b in (1, -1)]
+    Q = [[*rl.ik_frame3(arm, 5, 9, 0.5, b), 2.0, 0.0] for b in (1, -1)]
     ax = pl.plot_postures(arm, Q, ["+1", "-1"], colors=["C0", "C1"], target=(5, 9))
     assert [text.get_text() for text in ax.get_legend().get_texts()] == ["+1", "-1", "target"]
     np.testing.assert_allclose(ax.lines[-1].get_xydata(), [[5, 9]])
@@ -167,7 +167,7 @@ def test_task_path_and_postures():
 
 def test_dh_link_picture_puts_frame_i_where_the_link_transform_does():
     alpha, a, theta, d = np.radians(40), 3.0, np.radians(50), 1.5
-    ax = pl.plot_dh_link(alpha, a, theta, d)
+    ax = pl.plot_dh_link(alpha, a, d, theta)
     a_leg, d_leg = (np.array(line.get_data_3d()).T for line in ax.lines[-2:])
     np.testing.assert_allclose(a_leg, [[0, 0, 0], [a, 0, 0]], atol=1e-12)
     # By hand: Rx(alpha) Tx(a) Rz(theta) Tz(d) puts the origin at (a, -d sin alpha, d cos alpha).

@@ -8,7 +8,7 @@ from hypothesis import given
 from strategies import joint_values
 
 import robotlab as rl
-from robotlab import resolved_rate as rr
+from robotlab.algorithms import resolved_rate as rr
 
 ARM = rl.report_arm()
 # the chapter's line: ends (x, y, psi), and its start posture with the slide nearly retracted
@@ -44,7 +44,7 @@ def test_the_null_space_projector_leaves_the_tool_still_and_has_rank_two(q):
 
 def test_a_null_space_motion_moves_the_tool_only_to_second_order():
     """The chapter's 'slide alone': d4 + 1 m with the other joints compensating."""
-    q = ARM.ik_tool_auto(*A)
+    q = rl.ik_tool_auto(ARM, *A)
     P = rr.null_space_projector(planar_jacobian(q))
     direction = P[:, 3] / P[3, 3]
     moved = []
@@ -55,7 +55,7 @@ def test_a_null_space_motion_moves_the_tool_only_to_second_order():
 
 
 def test_the_tool_follows_the_line_within_a_millimetre_and_the_error_is_second_order():
-    q0 = ARM.ik_tool_auto(*A)
+    q0 = rl.ik_tool_auto(ARM, *A)
     motion = rr.follow_line(ARM, A, B, q0, steps=400)
     assert motion.deviation().max() < 1e-3 and motion.error().max() < 1e-3
     np.testing.assert_allclose(motion.targets[[0, -1]], [A, B], atol=1e-12)
@@ -65,7 +65,7 @@ def test_the_tool_follows_the_line_within_a_millimetre_and_the_error_is_second_o
     T = ARM.fk(motion.q)
     np.testing.assert_allclose(motion.tool[:, :2], T[:, :2, 3], atol=1e-12)
     # it ends on the pose the closed form reaches (ik_tool_auto: another posture, same tool)
-    closed = ARM.fk(ARM.ik_tool_auto(*B))
+    closed = ARM.fk(rl.ik_tool_auto(ARM, *B))
     np.testing.assert_allclose(T[-1][:2, 3], closed[:2, 3], atol=1e-3)
     np.testing.assert_allclose(T[-1][:2, :2], closed[:2, :2], atol=1e-3)
 
@@ -74,20 +74,20 @@ def test_with_the_spare_joints_locked_the_motion_is_the_closed_form():
     """d4 and theta5 held: three joints for three task coordinates, no redundancy left, so the
     resolved-rate joints must be ik_tool's at every sample (same elbow)."""
     start, end = (14.0, -4.0, 0.0), (8.0, 8.0, 0.5)
-    q0 = ARM.ik_tool_auto(*start)
+    q0 = rl.ik_tool_auto(ARM, *start)
     motion = rr.follow_line(ARM, start, end, q0, steps=400, free=[0, 1, 2])
     np.testing.assert_allclose(motion.q[:, 3:], np.broadcast_to(q0[3:], (401, 2)), atol=0)
     targets = motion.targets
-    closed = ARM.ik_tool(targets[:, 0], targets[:, 1], targets[:, 2], q0[3:],
+    closed = rl.ik_tool(ARM, targets[:, 0], targets[:, 1], targets[:, 2], q0[3:],
                          branch=int(np.sign(q0[1])))
-    difference = rl.ik.wrap(closed[:, :3] - motion.q[:, :3])
+    difference = rl.wrap(closed[:, :3] - motion.q[:, :3])
     assert np.abs(difference).max() < 1e-3
 
 
 def test_the_null_space_objective_keeps_the_slide_in_its_stroke_on_the_same_line():
     """The chapter's section 7: from d4 = 0.5 m the least-norm motion leaves [0, 5] m, the
     objective brings d4 towards 2.5 m, and both keep the tool on the line."""
-    q0 = ARM.ik_tool_auto(*A, fixed=[0.5])
+    q0 = rl.ik_tool_auto(ARM, *A, fixed=[0.5])
     least_norm = rr.follow_line(ARM, A, B, q0)
     with_objective = rr.follow_line(ARM, A, B, q0, null_gain=2.0)
     assert least_norm.q[:, 3].min() < -0.4
@@ -99,7 +99,7 @@ def test_the_null_space_objective_keeps_the_slide_in_its_stroke_on_the_same_line
 
 def test_joint_space_interpolation_bows_away_from_the_line():
     """The chapter's section 6: same ends, the joint-space tool path is metres off the line."""
-    q_start, q_end = ARM.ik_tool_auto(*A), ARM.ik_tool_auto(*B)
+    q_start, q_end = rl.ik_tool_auto(ARM, *A), rl.ik_tool_auto(ARM, *B)
     q = rr.joint_interpolation(q_start, q_end, 400)
     np.testing.assert_allclose(q[[0, -1]], [q_start, q_end], atol=1e-12)
     tool = ARM.fk(q)[:, :2, 3]

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import robotlab as rl
-from robotlab import schematic
+from robotlab.course import schematic
 
 L1, L2, L4, L5 = 8.0, 8.0, 5.0, 4.0
 RNG = np.random.default_rng(14)

@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 from strategies import joint_values
 
 import robotlab as rl
-from robotlab import statics
-from robotlab.statics import LinkMasses
+from robotlab.algorithms import statics
+from robotlab.algorithms.statics import LinkMasses
 
 ARMS = [rl.report_arm(), rl.scara(), rl.puma560(), rl.planar_3r(2, 1, 0.5)]
 vectors = st.tuples(*[st.floats(-10, 10, allow_nan=False)] * 3).map(np.array)
@@ -29,23 +29,24 @@ def test_recursion_equals_jacobian_transpose(arm, frame):
     for _ in range(20):
         q = rng.uniform(-2, 2, arm.n)
         force, moment = rng.normal(size=3), rng.normal(size=3)
-        np.testing.assert_allclose(arm.joint_loads(q, force, moment, frame),
+        np.testing.assert_allclose(rl.joint_loads(arm, q, force, moment, frame),
                                    jt_f(arm, q, force, moment, frame), atol=1e-9)
 
 
 @given(joint_values("RRRPR"), vectors, vectors)
 def test_report_arm_recursion_equals_jt_f_property(q, force, moment):
     arm = rl.report_arm()
-    np.testing.assert_allclose(arm.joint_loads(q, force, moment),
+    np.testing.assert_allclose(rl.joint_loads(arm, q, force, moment),
                                jt_f(arm, q, force, moment, "tool"), atol=1e-8)
 
 
 def test_batched_loads():
     arm = rl.report_arm()
     Q = np.random.default_rng(1).uniform(-2, 2, size=(30, 5))
-    batch = arm.joint_loads(Q, [1.0, -2.0, 0.5])
+    batch = rl.joint_loads(arm, Q, [1.0, -2.0, 0.5])
     assert batch.shape == (30, 5)
-    np.testing.assert_allclose(batch, [arm.joint_loads(q, [1.0, -2.0, 0.5]) for q in Q], atol=1e-12)
+    singles = [rl.joint_loads(arm, q, [1.0, -2.0, 0.5]) for q in Q]
+    np.testing.assert_allclose(batch, singles, atol=1e-12)
 
 
 def test_hand_checked_zero_posture_unit_force():
@@ -55,7 +56,7 @@ def test_hand_checked_zero_posture_unit_force():
     tau_i = (x_tool - x_i) * (-1) for the revolute joints at x = 0, 8, 16, 11: -7, 1, 9, 4;
     the slide's axis z4 = -y3 = -y0, so its load is +1.
     """
-    loads = rl.report_arm().static_loads([0, 0, 0, 0, 0], force=[0, 1, 0])
+    loads = rl.static_loads(rl.report_arm(), [0, 0, 0, 0, 0], force=[0, 1, 0])
     np.testing.assert_allclose(loads.joints, [-7, 1, 9, 1, 4], atol=1e-12)
     # The structure: at frame 5 the moment about x5 and y5 is zero, f5 = f6 (same orientation).
     np.testing.assert_allclose(loads.forces[4], [0, 1, 0], atol=1e-12)
@@ -64,7 +65,7 @@ def test_hand_checked_zero_posture_unit_force():
 
 def test_symbolic_equals_numeric_and_report_formulas_where_right():
     arm = rl.report_arm()
-    symbolic = arm.statics_symbolic()
+    symbolic = rl.statics_symbolic(arm)
     *_, d4, t5 = arm.variables
     f6x, f6y, f6z = sp.symbols("f6x f6y f6z", real=True)
     # The report's l5 = L5 f6y and l4 = s5 f6x + c5 f6y are right:
@@ -80,8 +81,8 @@ def test_symbolic_equals_numeric_and_report_formulas_where_right():
         values = {**dict(zip(arm.variables, q, strict=True)),
                   **dict(zip((f6x, f6y, f6z), force, strict=True))}
         np.testing.assert_allclose(np.array(symbolic.joints.subs(values), dtype=float).ravel(),
-                                   arm.joint_loads(q, force), atol=1e-10)
-        numeric = arm.static_loads(q, force)
+                                   rl.joint_loads(arm, q, force), atol=1e-10)
+        numeric = rl.static_loads(arm, q, force)
         for i in range(5):
             expected = np.array(symbolic.forces[i].subs(values), dtype=float).ravel()
             np.testing.assert_allclose(expected, numeric.forces[i], atol=1e-10)
@@ -102,9 +103,9 @@ def test_gravity_is_the_gradient_of_potential_energy():
     q = np.array([0.3, -0.5, 0.9, 2.0, 0.4])
     h = 1e-6
     gradient = [(potential(q + h * e) - potential(q - h * e)) / (2 * h) for e in np.eye(5)]
-    loads = arm.static_loads(q, masses=masses, gravity=g)
+    loads = rl.static_loads(arm, q, masses=masses, gravity=g)
     np.testing.assert_allclose(loads.joints, gradient, atol=1e-6)
-    horizontal = arm.static_loads(q, masses=masses)  # default gravity -z0: the plane is level
+    horizontal = rl.static_loads(arm, q, masses=masses)  # default gravity -z0: the plane is level
     np.testing.assert_allclose(horizontal.joints, 0, atol=1e-12)
     assert np.abs(horizontal.forces[:, 2]).max() > 0  # the structure carries the weight
 
@@ -117,12 +118,12 @@ def test_gravity_is_the_gradient_of_potential_energy():
 ])
 def test_bad_wrench(kwargs, message):
     with pytest.raises(ValueError, match=message):
-        rl.report_arm().joint_loads([0] * 5, **kwargs)
+        rl.joint_loads(rl.report_arm(), [0] * 5, **kwargs)
 
 
 def test_bad_masses():
     with pytest.raises(ValueError, match="5 masses and 5 centres"):
-        rl.report_arm().static_loads([0] * 5, masses=LinkMasses([1, 2], [[0, 0, 0]] * 2))
+        rl.static_loads(rl.report_arm(), [0] * 5, masses=LinkMasses([1, 2], [[0, 0, 0]] * 2))
 
 
 def test_standard_tables_are_refused_with_the_way_out():
@@ -130,15 +131,15 @@ def test_standard_tables_are_refused_with_the_way_out():
     arm = rl.planar_2r(2, 1)
     base, table = arm.dh.to_standard()
     standard = rl.SerialArm(table, tool=arm.tool, base=base)
-    for call in (lambda: standard.joint_loads([0.3, 0.4], [1, 0, 0]),
-                 lambda: standard.statics_symbolic()):
+    for call in (lambda: rl.joint_loads(standard, [0.3, 0.4], [1, 0, 0]),
+                 lambda: rl.statics_symbolic(standard)):
         with pytest.raises(ValueError, match=r"modified DH table.*jacobian\(q\)\.T"):
             call()
     # and the way out the message names gives the modified arm's loads
     q, wrench = [0.3, 0.4], np.array([1.0, 0, 0, 0, 0, 0])
     R = standard.fk(q)[:3, :3]
     np.testing.assert_allclose(standard.jacobian(q).T @ np.r_[R @ wrench[:3], R @ wrench[3:]],
-                               arm.joint_loads(q, wrench[:3]), atol=1e-12)
+                               rl.joint_loads(arm, q, wrench[:3]), atol=1e-12)
 
 
 # --- issue 12: bad masses, gravity and wrenches are refused; overflowing loads raise -----------
@@ -167,19 +168,19 @@ UNIT = LinkMasses([1] * 5, ONES)
 @pytest.mark.filterwarnings("error")
 def test_bad_masses_and_gravity_are_refused(masses, gravity, error, message):
     with pytest.raises(error, match=message):
-        rl.report_arm().static_loads([0.1, 0.2, 0.3, 1, 0.5], masses=masses, gravity=gravity)
+        rl.static_loads(rl.report_arm(), [0.1, 0.2, 0.3, 1, 0.5], masses=masses, gravity=gravity)
 
 
 @pytest.mark.filterwarnings("error")  # no overflow RuntimeWarning may leak
 @pytest.mark.parametrize(("call", "message"), [
-    (lambda arm: arm.joint_loads([0] * 5, [1e308, 1e308, 0]),
+    (lambda arm: rl.joint_loads(arm, [0] * 5, [1e308, 1e308, 0]),
      r"the loads for force \[1e\+308, 1e\+308, 0.0\], moment \[0.0, 0.0, 0.0\] overflow the "
      r"float range \(a magnitude above 1.798e\+308\): scale"),
-    (lambda arm: arm.joint_loads([0.3, 0.2, 0.1, 1, 0.5], [1e308, 0, 0], frame="base"),
+    (lambda arm: rl.joint_loads(arm, [0.3, 0.2, 0.1, 1, 0.5], [1e308, 0, 0], frame="base"),
      r"the loads for force \[1e\+308, 0.0, 0.0\].* overflow the float range"),
-    (lambda arm: arm.joint_loads(np.zeros((3, 5)), [[0, 1, 0], [0, 1, 0], [0, 1e308, 0]]),
+    (lambda arm: rl.joint_loads(arm, np.zeros((3, 5)), [[0, 1, 0], [0, 1, 0], [0, 1e308, 0]]),
      r"the loads for these forces and moments overflow the float range .* at sample \(2,\)"),
-    (lambda arm: arm.static_loads([0.3, 0.2, 0.1, 1, 0.5], gravity=(0, -9.81, 0),
+    (lambda arm: rl.static_loads(arm, [0.3, 0.2, 0.1, 1, 0.5], gravity=(0, -9.81, 0),
                                   masses=LinkMasses([1e308] * 5, [[1e5, 0, 0]] * 5)),
      "and these link weights overflow the float range"),
 ])
@@ -192,8 +193,8 @@ def test_a_large_but_representable_wrench_is_fine():
     """1e300 N stays within the float range: the loads equal J^T F, no error."""
     arm, q = rl.report_arm(), np.array([0.3, 0.2, 0.1, 1, 0.5])
     force = np.array([1e300, -2e300, 0])
-    np.testing.assert_allclose(arm.joint_loads(q, force), jt_f(arm, q, force, np.zeros(3), "tool"),
-                               rtol=1e-12)
+    np.testing.assert_allclose(rl.joint_loads(arm, q, force),
+                               jt_f(arm, q, force, np.zeros(3), "tool"), rtol=1e-12)
 
 
 @pytest.mark.parametrize(("kwargs", "error", "message"), [
@@ -209,7 +210,7 @@ def test_a_large_but_representable_wrench_is_fine():
 def test_wrench_of_wrong_type(kwargs, error, message):
     kwargs = {"q": [0] * 5, **kwargs}
     with pytest.raises(error, match=message):
-        rl.report_arm().joint_loads(**kwargs)
+        rl.joint_loads(rl.report_arm(), **kwargs)
 
 
 def test_forces_broadcast_against_one_posture():
@@ -232,4 +233,4 @@ def test_forces_broadcast_against_one_posture():
 ])
 def test_symbolic_statics_checks_the_wrench(kwargs, message):
     with pytest.raises(ValueError, match=message):
-        rl.planar_2r().statics_symbolic(**kwargs)
+        rl.statics_symbolic(rl.planar_2r(), **kwargs)

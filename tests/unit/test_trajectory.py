@@ -7,8 +7,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import robotlab as rl
-from robotlab import trajectory as tr
-from robotlab.report_code import joint_ladder
+from robotlab.algorithms import trajectory as tr
+from robotlab.course.report_code import joint_ladder
 
 
 def test_report_program_equals_the_matlab_ladder():

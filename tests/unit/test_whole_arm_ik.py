@@ -7,7 +7,7 @@ from hypothesis import example, given
 from hypothesis import strategies as st
 
 import robotlab as rl
-from robotlab import ik
+from robotlab.algorithms import ik
 
 ARM = rl.report_arm()
 angles = st.floats(-np.pi, np.pi, allow_nan=False)
@@ -20,7 +20,7 @@ postures = st.tuples(angles, elbows, angles, strokes, angles).map(np.array)
 
 def pose_of(q):
     T = ARM.fk(q)
-    return T, (float(T[0, 3]), float(T[1, 3]), float(ik.planar_angle(T)))
+    return T, (float(T[0, 3]), float(T[1, 3]), float(rl.planar_angle(T)))
 
 
 def assert_same_joints(a, b, atol=1e-12):
@@ -28,7 +28,7 @@ def assert_same_joints(a, b, atol=1e-12):
     either side of the cut, as rounding decides) are one posture."""
     difference = np.asarray(a) - np.asarray(b)
     angles = [k for k, kind in enumerate(ARM.dh.kinds[:difference.shape[-1]]) if kind == "R"]
-    difference[..., angles] = ik.wrap(difference[..., angles])
+    difference[..., angles] = rl.wrap(difference[..., angles])
     np.testing.assert_allclose(difference, 0, atol=atol)
 
 
@@ -41,7 +41,7 @@ def assert_reaches(q, T, atol=1e-9):
 def test_ik_tool_auto_solves_every_reachable_pose_within_the_limits(q_true, branch):
     """Poses from FK of joints within the limits: always solved (policy, else the search)."""
     T, pose = pose_of(q_true)
-    q = ARM.ik_tool_auto(*pose, branch=branch)
+    q = rl.ik_tool_auto(ARM, *pose, branch=branch)
     assert_reaches(q, T, atol=1e-7 if abs(np.sin(q_true[1])) < 1e-5 else 1e-9)
 
 
@@ -49,16 +49,17 @@ def test_ik_tool_auto_solves_every_reachable_pose_within_the_limits(q_true, bran
 def test_one_target_and_a_batch_agree(qs):
     Q = np.array(qs)
     T = ARM.fk(Q)
-    x, y, psi = T[:, 0, 3], T[:, 1, 3], ik.planar_angle(T)
-    batch = ARM.ik_tool_auto(x, y, psi)
-    singles = np.array([ARM.ik_tool_auto(*map(float, p)) for p in zip(x, y, psi, strict=True)])
+    x, y, psi = T[:, 0, 3], T[:, 1, 3], rl.planar_angle(T)
+    batch = rl.ik_tool_auto(ARM, x, y, psi)
+    singles = np.array([rl.ik_tool_auto(ARM, *map(float, p)) for p in zip(x, y, psi, strict=True)])
     assert_reaches(batch, T, atol=1e-7)
     assert_reaches(singles, T, atol=1e-7)
     # Equal to rounding, away from the stretched elbow (where sqrt(rounding) shows).
     regular = np.abs(np.sin(batch[:, 1])) > 1e-3
     assert_same_joints(batch[regular], singles[regular])
-    frame3 = ARM.ik_frame3(np.c_[ik.frame3_pose(ARM, Q)], branch=-1)
-    single3 = np.array([ARM.ik_frame3(*map(float, p), branch=-1) for p in ik.frame3_pose(ARM, Q)])
+    frame3 = rl.ik_frame3(ARM, np.c_[ik.frame3_pose(ARM, Q)], branch=-1)
+    single3 = np.array([rl.ik_frame3(ARM, *map(float, p), branch=-1)
+                        for p in ik.frame3_pose(ARM, Q)])
     regular = np.abs(np.sin(frame3[:, 1])) > 1e-3
     assert_same_joints(frame3[regular], single3[regular])
 
@@ -70,13 +71,13 @@ def test_the_policy_keeps_mid_stroke_where_it_reaches():
     Q = rng.uniform([-np.pi, -np.pi, -np.pi, 0, -np.pi], [np.pi, np.pi, np.pi, 5, np.pi],
                     size=(2000, 5))
     T = ARM.fk(Q)
-    x, y, psi = T[:, 0, 3], T[:, 1, 3], ik.planar_angle(T)
-    q = ARM.ik_tool_auto(x, y, psi)
+    x, y, psi = T[:, 0, 3], T[:, 1, 3], rl.planar_angle(T)
+    q = rl.ik_tool_auto(ARM, x, y, psi)
     assert_reaches(q, T)
     searched = q[:, 3] != 2.5
     assert 0 < searched.mean() < 0.1  # the policy's misses, each solved by another d4
     with pytest.raises(rl.UnreachableError) as info:
-        ARM.ik_tool_auto(x, y, psi, fixed=[2.5])
+        rl.ik_tool_auto(ARM, x, y, psi, fixed=[2.5])
     np.testing.assert_array_equal(info.value.mask, searched)
     r3 = np.linalg.norm(ARM.frames(q)[:, 3, :2, 3], axis=-1)
     on_policy = np.isclose(np.abs(q[:, 1]), np.pi / 2)
@@ -114,10 +115,10 @@ def test_the_solution_set_is_empty_exactly_when_ik_tool_auto_raises(direction, p
         theta = solutions.theta_intervals((lo + hi) / 2)[0][0]
         np.testing.assert_allclose(ARM.fk(solutions.joints((lo + hi) / 2, theta))[:2, 3], [x, y],
                                    atol=1e-7)
-        assert_reaches(ARM.ik_tool_auto(x, y, psi), ik.planar_target(x, y, psi), atol=1e-7)
+        assert_reaches(rl.ik_tool_auto(ARM, x, y, psi), rl.planar_target(x, y, psi), atol=1e-7)
     else:
         with pytest.raises(rl.UnreachableError, match="no joints within the limits"):
-            ARM.ik_tool_auto(x, y, psi)
+            rl.ik_tool_auto(ARM, x, y, psi)
 
 
 def test_tool_solutions_needs_an_arm_like_the_report_s_and_one_pose():
@@ -131,11 +132,11 @@ def test_tool_solutions_needs_an_arm_like_the_report_s_and_one_pose():
 def test_chapter_05_s_policy_on_the_rectangle_crosses_exactly_the_links_the_text_names():
     """Chapter 05, section 4: with d4 = 2.5, theta5 = 0, psi = 0 the drawing crosses L1 with L4
     and the tool link, and L2 with L4 (sampled as the chapter samples it)."""
-    from robotlab import trajectory
+    from robotlab.algorithms import trajectory
 
     arm = rl.report_arm()
     xy = trajectory.report_rectangle().positions(np.linspace(0, 20, 2001))
-    q_tool = arm.ik_tool(xy[:, 0], xy[:, 1], 0.0, [2.5, 0.0], branch=+1)
+    q_tool = rl.ik_tool(arm, xy[:, 0], xy[:, 1], 0.0, [2.5, 0.0], branch=+1)
     pairs = {pair for q in q_tool[::20] for pair in rl.self_collisions(arm, q)}
     assert pairs == {("1-2", "4-5"), ("1-2", "5-tool"), ("2-3", "4-5")}
 
@@ -148,9 +149,9 @@ def test_a_batch_with_poses_the_policy_misses_agrees_with_one_call_per_pose(bran
     Q = rng.uniform([-np.pi, -np.pi, -np.pi, 0, -np.pi], [np.pi, np.pi, np.pi, 5, np.pi],
                     (400, 5))
     T = ARM.fk(Q)
-    x, y, psi = T[:, 0, 3], T[:, 1, 3], ik.planar_angle(T)
-    batch = ARM.ik_tool_auto(x, y, psi, branch=branch)
-    singles = np.array([ARM.ik_tool_auto(*map(float, p), branch=branch)
+    x, y, psi = T[:, 0, 3], T[:, 1, 3], rl.planar_angle(T)
+    batch = rl.ik_tool_auto(ARM, x, y, psi, branch=branch)
+    singles = np.array([rl.ik_tool_auto(ARM, *map(float, p), branch=branch)
                         for p in zip(x, y, psi, strict=True)])
     assert_reaches(batch, T, atol=1e-7)
     assert np.sum(batch[:, 3] != 2.5) >= 5  # the search was needed
@@ -168,9 +169,9 @@ def test_arms_with_unequal_links_solve_every_reachable_pose_one_and_batch(arm, q
     formula): FK of every answer is the pose, one target and a batch alike."""
     Q = np.array(qs)
     T = arm.fk(Q)
-    x, y, psi = T[:, 0, 3], T[:, 1, 3], ik.planar_angle(T)
-    batch = arm.ik_tool_auto(x, y, psi, branch=branch)
-    singles = np.array([arm.ik_tool_auto(*map(float, p), branch=branch)
+    x, y, psi = T[:, 0, 3], T[:, 1, 3], rl.planar_angle(T)
+    batch = rl.ik_tool_auto(arm, x, y, psi, branch=branch)
+    singles = np.array([rl.ik_tool_auto(arm, *map(float, p), branch=branch)
                         for p in zip(x, y, psi, strict=True)])
     for q in (batch, singles):
         np.testing.assert_allclose(arm.fk(q), T, atol=1e-7)
@@ -184,9 +185,9 @@ def test_frame_5_at_the_base_is_solved_as_any_other_pose(psi):
     pose with frame 3 at sqrt(5^2 + 2.5^2) from the base. (psi = 0 and pi make D exactly 0
     in the batch too.)"""
     x, y = 4 * np.cos(psi), 4 * np.sin(psi)
-    target = ik.planar_target(x, y, psi)
-    for q in (ARM.ik_tool_auto(x, y, psi), ARM.ik_tool_auto(np.array([x, x]), np.array([y, y]),
-                                                           np.array([psi, psi]))[0]):
+    target = rl.planar_target(x, y, psi)
+    pair = rl.ik_tool_auto(ARM, np.array([x, x]), np.array([y, y]), np.array([psi, psi]))
+    for q in (rl.ik_tool_auto(ARM, x, y, psi), pair[0]):
         assert_reaches(q, target, atol=1e-12)
         assert q[3] == 2.5
         np.testing.assert_allclose(np.hypot(*ARM.frames(q)[3, :2, 3]), np.hypot(5, 2.5),
@@ -204,7 +205,7 @@ def test_the_solution_set_with_frame_5_at_the_base_is_every_theta5():
         assert end - start == pytest.approx(2 * np.pi)
         for theta in np.linspace(start, end, 7):
             for branch in solutions.branches:
-                assert_reaches(solutions.joints(d, theta, branch), ik.planar_target(4.0, 0, 0),
+                assert_reaches(solutions.joints(d, theta, branch), rl.planar_target(4.0, 0, 0),
                                atol=1e-12)
 
 
@@ -213,9 +214,9 @@ def test_frame_5_a_hair_from_the_base_is_solved_one_target_and_batch(y):
     """Frame 5 at (0, y) with y tiny: xn^2 + yn^2 is subnormal (the batch's distance lost its
     digits: the answer missed by up to 0.56 m) or 1 / D overflows (one target raised). Below
     1e-150 m frame 5 counts as at the base, where every theta5 reaches the pose."""
-    target = ik.planar_target(4.0, y, 0.0)
-    assert_reaches(ARM.ik_tool_auto(4.0, y, 0.0), target, atol=1e-12)
-    assert_reaches(ARM.ik_tool_auto(np.array([4.0]), np.array([y]), np.array([0.0]))[0], target,
+    target = rl.planar_target(4.0, y, 0.0)
+    assert_reaches(rl.ik_tool_auto(ARM, 4.0, y, 0.0), target, atol=1e-12)
+    assert_reaches(rl.ik_tool_auto(ARM, np.array([4.0]), np.array([y]), np.array([0.0]))[0], target,
                    atol=1e-12)
 
 
@@ -224,17 +225,17 @@ def test_a_pose_too_far_out_to_square_is_refused_not_nan():
     now refused like any other pose out of reach, the other poses' fate unchanged."""
     with pytest.raises(rl.UnreachableError, match=r"1 of 2 poses; first at index \(0,\)\), the "
                                                   r"pose is too far out to compute") as info:
-        ARM.ik_tool_auto(np.array([1e200, 10.0]), np.array([0.0, 5.0]), np.array([0.0, 0.3]))
+        rl.ik_tool_auto(ARM, np.array([1e200, 10.0]), np.array([0.0, 5.0]), np.array([0.0, 0.3]))
     assert info.value.mask.tolist() == [True, False]
     with pytest.raises(rl.UnreachableError, match="no nearer to the base than 1e"):
-        ARM.ik_tool_auto(1e200, 0.0, 0.0)
+        rl.ik_tool_auto(ARM, 1e200, 0.0, 0.0)
     with pytest.raises(rl.UnreachableError, match=r"first at index \(0,\): 1e\+300 from the"):
-        ARM.ik_frame3(np.array([1e300, 1.0]), np.array([0.0, 1.0]), 0.0)
+        rl.ik_frame3(ARM, np.array([1e300, 1.0]), np.array([0.0, 1.0]), 0.0)
 
 
 def test_a_link_of_zero_length_is_refused_by_the_closed_form():
     with pytest.raises(ValueError, match=r"links of positive length, got L1 = 8, L2 = 0.*solve_ik"):
-        rl.report_arm(L2=0).ik_frame3(0.0, 8.0, 0.0)
+        rl.ik_frame3(rl.report_arm(L2=0), 0.0, 8.0, 0.0)
 
 
 @pytest.mark.parametrize("turns", [3, 1e3, 1e8, 1e14])
@@ -243,14 +244,14 @@ def test_a_target_angle_many_turns_out_is_the_same_pose(turns):
     closed forms' sums with psi lost 0.06 rad at 1e15 before psi was taken back first."""
     x, y = 10.0, 5.0
     psi = 0.3 + 2 * np.pi * turns
-    target = ik.planar_target(x, y, psi)
+    target = rl.planar_target(x, y, psi)
     batch = [np.array([v]) for v in (x, y, psi)]
-    for q in (ARM.ik_tool_auto(x, y, psi), ARM.ik_tool_auto(*batch)[0],
-              ARM.ik_tool(x, y, psi, [2.5, 0.4]), ARM.ik_tool(*batch, [2.5, 0.4])[0]):
+    for q in (rl.ik_tool_auto(ARM, x, y, psi), rl.ik_tool_auto(ARM, *batch)[0],
+              rl.ik_tool(ARM, x, y, psi, [2.5, 0.4]), rl.ik_tool(ARM, *batch, [2.5, 0.4])[0]):
         assert_reaches(q, target, atol=1e-9)
     solutions = ik.tool_solutions(ARM, x, y, psi)
     assert_reaches(solutions.joints(2.5, solutions.theta_intervals(2.5)[0][0]), target)
-    frame3 = ARM.ik_frame3(x, y, psi)
+    frame3 = rl.ik_frame3(ARM, x, y, psi)
     np.testing.assert_allclose(ik.frame3_pose(ARM, frame3)[:2], [x, y], atol=1e-9)
     assert np.isclose(np.cos(frame3.sum()), np.cos(psi)) and np.isclose(np.sin(frame3.sum()),
                                                                          np.sin(psi))

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import robotlab as rl
-from robotlab import plotting as pl
-from robotlab import trajectory as tr
-from robotlab import widgets as w
+from robotlab.algorithms import trajectory as tr
+from robotlab.drawing import plotting as pl
+from robotlab.drawing import widgets as w
 
 
 def test_teach_moves_the_drawn_arm_and_the_readout():
@@ -79,10 +79,10 @@ def test_statics_explorer_bars_equal_the_loads():
     arm = rl.report_arm()
     q = [0.3, 0.5, -0.4, 2.0, 0.7]
     explorer = w.statics_explorer(arm, q, force=(3.0, -2.0, 0.0))
-    expected = arm.joint_loads(q, [3, -2, 0], frame="base")
+    expected = rl.joint_loads(arm, q, [3, -2, 0], frame="base")
     np.testing.assert_allclose([bar.get_height() for bar in explorer.bars], expected, atol=1e-12)
     explorer.frame.value = "tool"
-    np.testing.assert_allclose(explorer.loads, arm.joint_loads(q, [3, -2, 0], frame="tool"))
+    np.testing.assert_allclose(explorer.loads, rl.joint_loads(arm, q, [3, -2, 0], frame="tool"))
     assert f"l1 = {explorer.loads[0]:.3f}" in explorer.readout.value
 
 
@@ -132,7 +132,7 @@ def test_widgets_never_clamp_silently():
     np.testing.assert_allclose(teach.T, arm.fk([np.radians(200), 0, 0, 2, 0]), atol=1e-12)
     statics = w.statics_explorer(arm, np.zeros(5), force=(0, 50, 0))
     assert statics.sliders[1].value == 50 and statics.sliders[1].max >= 50
-    np.testing.assert_allclose(statics.loads, arm.joint_loads(np.zeros(5), [0, 50, 0],
+    np.testing.assert_allclose(statics.loads, rl.joint_loads(arm, np.zeros(5), [0, 50, 0],
                                                               frame="base"))
     explorer = w.ik_explorer(arm, target=(40, 0, 0))
     assert explorer.sliders[0].value == 40
