@@ -76,10 +76,11 @@ def median_time(fn: Callable[[], object], repeat: int) -> float:
     return statistics.median(times)
 
 
-def cold(method: str, *args) -> Callable[[], object]:
+def cold(compute: Callable[[rl.SerialArm], object]) -> Callable[[], object]:
+    """``compute`` of a freshly made report arm, sympy's cache cleared first."""
     def run():
         sp.core.cache.clear_cache()
-        return getattr(rl.report_arm(), method)(*args)
+        return compute(rl.report_arm())
     return run
 
 
@@ -257,9 +258,9 @@ def rows_for(repeat: int, notebooks: bool, browser: bool = False) -> list[dict]:
     rows.extend(whole_arm_rows(arm, peer, poses))
     rows.append(puma_row(peer))
     sym_n = max(1, min(repeat, 5))
-    add("fk_symbolic(), cold cache", cold("fk_symbolic"), target=1.0, n=sym_n)
-    add("jacobian_symbolic(), cold cache", cold("jacobian_symbolic"), n=sym_n)
-    add("statics_symbolic(), cold cache", cold("statics_symbolic"), n=sym_n)
+    add("fk_symbolic(), cold cache", cold(rl.SerialArm.fk_symbolic), target=1.0, n=sym_n)
+    add("jacobian_symbolic(), cold cache", cold(rl.SerialArm.jacobian_symbolic), n=sym_n)
+    add("statics_symbolic(), cold cache", cold(rl.statics_symbolic), n=sym_n)
     teach = widgets.teach(arm)
     angles = iter(np.tile(np.arange(-170, 171, 10.0), 1000))
     add("teach: one slider change (kernel side)",
