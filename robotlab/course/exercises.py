@@ -38,6 +38,8 @@ from pathlib import Path
 
 import numpy as np
 
+from robotlab.course.manifests import tupled
+
 ID_VARIABLES = ("ROBOTLAB_STUDENT_ID", "JUPYTERHUB_USER")
 # PBKDF2 rounds of an answer hash: about 0.1 s a hash (a check computes two), so trying every
 # candidate answer on a check's grid costs hours, not seconds.
@@ -48,40 +50,14 @@ CHECKS_PER_TASK = 3
 CHECKS_FILE_ENV = "ROBOTLAB_CHECKS_FILE"
 DEG = math.pi / 180
 
-# Each task's numbers, one entry per variant (a student gets one of them by variant()).
+# Each task's numbers, one entry per variant (a student gets one of them by variant()): the
+# variants of the assignments' manifests (course/source/*/assignment.toml), written into
+# variants.json beside this module by `python3 course.py units --write`, since the kernel
+# that grades a submission sees robotlab alone (the sandbox) and course/ is the instructor's.
+VARIANTS_FILE = Path(__file__).with_name("variants.json")
 VARIANTS: dict[str, list] = {
-    # dh-table task 2: a planar 3R arm's links (L1, L2, tool L3), in m
-    "dh-planar": [(3, 2, 1), (4, 2, 1), (3, 3, 1), (2, 2, 1), (5, 3, 2), (4, 3, 2), (3, 1, 1),
-                  (5, 2, 1)],
-    # forward-kinematics task 4: theta1 in deg of a singular posture (0, 0, d4 = 0)
-    "fk-singular": [20, 35, 50, 65, 110, 125, 140, 155],
-    # dh-table task 4: (theta1 in deg, d4 in m) of the report's arm, other joints 0
-    "dh-frame4": [(0, 1), (90, 2), (180, 3), (-90, 4), (0, 2.5), (90, 1.5), (180, 4.5),
-                  (-90, 3.5)],
-    # forward-kinematics task 1: (theta1 in deg, d4 in m, theta5 in deg), theta2 = theta3 = 0
-    "fk-predict": [(90, 2, 0), (0, 3, 90), (90, 1, 90), (180, 2, 0), (-90, 4, 0), (0, 1, -90),
-                   (180, 3, 90), (-90, 2, -90)],
-    # trajectories task 3: (delta theta2 in deg, delta d4 in m, vmax (deg/s, m/s),
-    # amax (deg/s^2, m/s^2))
-    "traj-sync": [(90, 4, (30, 1), (20, 0.5)), (60, 5, (20, 1.5), (10, 1)),
-                  (120, 2, (45, 0.5), (30, 0.4)), (45, 3, (15, 1), (10, 0.5)),
-                  (150, 4, (60, 2), (40, 1)), (30, 5, (10, 1), (5, 0.25))],
-    # trajectories task 4: a quintic move of (delta in deg, duration in s)
-    "traj-quintic": [(90, 5), (60, 6), (120, 7), (45, 3), (180, 8), (30, 2), (75, 5), (150, 10)],
-    # inverse-kinematics task 4: frame 3's target (x, y) for the report's arm, in m
-    "ik-branch": [(10, 6), (12, 2), (5, 9), (4, 10), (14, 3), (3, 11), (9, 4), (6, 12)],
-    # ik-trajectory task 2: tool target (x, y, psi in deg) for the limited arm
-    "ikt-limits": [(10, 5, 0), (12, -3, 30), (8, 8, 90), (14, 2, -45), (6, -9, 180),
-                   (11, 7, 60), (9, -6, -90), (13, 4, 120)],
-    # ik-trajectory task 4: a corner (x, y) of a path, tool along +x0, d4 = 2.5, theta5 = 0
-    "ikt-frame3": [(1, 5), (1, -5), (6, -5), (6, 5), (4, 0), (3, 2), (5, -3), (2, -1)],
-    # statics task 1: the planar 2R arm at theta1 = 0, theta2 = 90 deg: (L1, L2, Fx, Fy)
-    "statics-hand": [(2, 1, 10, 0), (3, 1, 5, 5), (2, 2, 10, -5), (1, 2, 0, 20), (3, 2, 4, -2),
-                     (4, 1, 2, 6), (2, 3, -6, 3), (1, 1, 15, 10)],
-    # statics task 3: (tool mass in kg, theta1 in deg, theta2 in deg) of the vertical 2R arm
-    "statics-gravity": [(2, 30, 45), (1, 60, -30), (3, -20, 80), (0.5, 45, 90), (4, 10, 20),
-                        (1.5, 75, -60), (2.5, 0, 120), (1, -40, 70)],
-}
+    name: [tupled(value) for value in values]
+    for name, values in json.loads(VARIANTS_FILE.read_text(encoding="utf-8"))["variants"].items()}
 
 
 class MissingStudentIdError(RuntimeError):

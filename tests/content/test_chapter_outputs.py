@@ -7,10 +7,11 @@ import re
 
 import pytest
 
-from robotlab.course.notebook import CHAPTERS
+from robotlab.course import manifests
 from robotlab_tools import ROOT
 
 NOTEBOOKS = ROOT / "notebooks"
+CHAPTERS = manifests.chapters()
 BOOLEANS = re.compile(r"^[\s\[\](){},:'\"\w.-]*\b(True|False)\b[\s\[\](){},:'\"\w.-]*$")
 WORDS = re.compile(r"[A-Za-z]{3,}")
 PAGE = 90  # characters of a printed line

@@ -1,4 +1,4 @@
-"""The chapters' first cell: one list of chapters, the navigation made from it, the set-up."""
+"""The chapters' first cell: the navigation made from the chapters' manifests, the set-up."""
 
 import json
 from pathlib import Path
@@ -7,10 +7,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from robotlab.course import notebook
+from robotlab.course import manifests, notebook
 from robotlab_tools import ROOT
 
 NOTEBOOKS = ROOT / "notebooks"
+CHAPTERS = manifests.chapters()
 
 
 def first_heading(path: Path) -> str:
@@ -20,9 +21,9 @@ def first_heading(path: Path) -> str:
 
 
 def test_the_chapter_list_is_the_notebooks_folder():
-    names = [c.name for c in notebook.CHAPTERS]
+    names = [c.name for c in CHAPTERS]
     assert names == sorted(p.stem for p in NOTEBOOKS.glob("[0-9][0-9]-*.ipynb"))
-    for chapter in notebook.CHAPTERS:  # each title is the one its notebook opens with
+    for chapter in CHAPTERS:  # each title is the one its notebook opens with
         assert chapter.title.lower() in first_heading(NOTEBOOKS / f"{chapter.name}.ipynb").lower()
 
 
@@ -34,9 +35,10 @@ def test_navigation_links_previous_contents_and_next():
     assert repr(middle) == ("← 02 Forward kinematics | contents | "
                             "04 Inverse kinematics to frame 3 →")
     assert repr(notebook.Navigation(0)).startswith("contents | 01 ")
-    assert repr(notebook.Navigation(6)) == "← 05 The IK trajectory | contents"
-    with pytest.raises(ValueError, match=r"no chapter 7: the chapters are \[0, 1, 2"):
-        notebook.chapter(7)
+    last = len(CHAPTERS) - 1  # the last chapter links back, not on
+    assert repr(notebook.Navigation(last)) == f"← {CHAPTERS[last - 1].label} | contents"
+    with pytest.raises(ValueError, match=r"no chapter 99: the chapters are \[0, 1, 2"):
+        notebook.chapter(99)
 
 
 def test_chapter_sets_print_options_and_figure_style():
@@ -54,7 +56,7 @@ def test_chapter_sets_print_options_and_figure_style():
 def test_contents_lists_every_chapter_with_a_link():
     table = notebook.contents()._repr_markdown_().splitlines()
     assert table[0] == "| report | topic | notebook |"
-    assert len(table) == 2 + len(notebook.CHAPTERS)
+    assert len(table) == 2 + len(CHAPTERS)
     assert table[3].endswith("[01 The Denavit-Hartenberg notation](01-dh-notation.ipynb) |")
 
 
@@ -65,7 +67,7 @@ def test_the_star_import_gives_the_usual_names():
     assert namespace["tr"].tool_speed and namespace["rl"].report_arm
 
 
-@pytest.mark.parametrize("chapter", notebook.CHAPTERS, ids=lambda c: c.name)
+@pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda c: c.name)
 def test_every_chapter_starts_with_the_one_line_set_up(chapter):
     cells = json.loads((NOTEBOOKS / f"{chapter.name}.ipynb").read_text(encoding="utf-8"))["cells"]
     first = "".join(next(c for c in cells if c["cell_type"] == "code")["source"])

@@ -6,12 +6,12 @@ import re
 import numpy as np
 import pytest
 
-from robotlab.course import quiz
-from robotlab.course.notebook import CHAPTERS
+from robotlab.course import manifests, quiz
 from robotlab.course.questions import QUESTIONS
 from robotlab_tools import ROOT
 
 NOTEBOOKS = ROOT / "notebooks"
+CHAPTERS = manifests.chapters()
 CHOICES = [q for q in QUESTIONS.values() if isinstance(q, quiz.Choice)]
 NUMBERS = [q for q in QUESTIONS.values() if isinstance(q, quiz.Number)]
 

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from robotlab.course import manifests
 from robotlab_tools import ROOT
 from robotlab_tools.authoring import twins
 
@@ -18,8 +19,11 @@ IDS = [str(p.relative_to(ROOT)) for p in NOTEBOOKS]
 
 
 def test_every_chapter_and_assignment_source_is_paired():
-    assert len([p for p in NOTEBOOKS if p.parent == twins.CHAPTERS and p.name[:2].isdigit()]) == 7
-    assert len([p for p in NOTEBOOKS if twins.is_assignment_source(p)]) == 6
+    """The paired notebooks are the units' (their manifests), and every one of those is paired."""
+    chapters = [p for p in NOTEBOOKS if p.parent == twins.CHAPTERS and p.name[:2].isdigit()]
+    assert chapters == [c.notebook for c in manifests.chapters()]
+    sources = sorted(p for p in NOTEBOOKS if twins.is_assignment_source(p))
+    assert sources == sorted(a.source for a in manifests.assignments())
     for folder in (twins.CHAPTERS, twins.SOURCES):
         assert 'formats = "ipynb,md:myst"' in (folder / "jupytext.toml").read_text()
 
