@@ -4,8 +4,10 @@ c = get_config()  # noqa: F821 - provided by nbgrader
 
 c.CourseDirectory.course_id = "robotlab"
 # Not copied into releases: the sources' text twins (.md, for authors; they hold the solutions
-# and hidden tests), besides nbgrader's defaults.
-c.CourseDirectory.ignore = [".ipynb_checkpoints", "*.pyc", "__pycache__", "feedback", "*.md"]
+# and hidden tests), each assignment's manifest and the answers of its hashed checks
+# (answers.py), besides nbgrader's defaults.
+c.CourseDirectory.ignore = [".ipynb_checkpoints", "*.pyc", "__pycache__", "feedback", "*.md",
+                            "assignment.toml", "answers.py"]
 # Students' own Validate (course.py validate): a cell that loops forever is interrupted.
 c.Execute.timeout = 10
 c.Execute.interrupt_on_timeout = True

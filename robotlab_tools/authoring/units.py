@@ -35,7 +35,7 @@ import sys
 from pathlib import Path
 
 from robotlab.course import manifests
-from robotlab.course.manifests import Assignment, Chapter, ManifestError
+from robotlab.course.manifests import Assignment, Chapter, ManifestError, Variant
 from robotlab_tools import ROOT
 
 TO_WRITE = "✎"  # the scaffold's mark on everything an author must still write
@@ -86,6 +86,25 @@ def load_module(path: Path, name: str):
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def answers_module(assignment: Assignment):
+    """The assignment's ``answers.py``, imported afresh."""
+    return load_module(assignment.answers, f"_unit_answers_{assignment.name}")
+
+
+def variant_answers(assignment: Assignment, variant: Variant) -> list:
+    """The right answer of each entry of ``variant`` (a hashed check's), computed by the
+    function of ``answers.py`` its manifest names (an entry's numbers are its arguments)."""
+    function = getattr(answers_module(assignment), variant.answer)
+    return [function(*value) if isinstance(value, tuple) else function(value)
+            for value in variant.values]
+
+
+def variant_span(assignment: Assignment, variant: Variant) -> list[float]:
+    """What a guesser would have to sweep for the hashed check of ``variant``: each number's
+    range, for its easiest entry (from the function of ``answers.py`` its manifest names)."""
+    return getattr(answers_module(assignment), variant.span)(variant.values)
 
 
 def sequence_problems(where: str, theirs: list[str], what: str, ours: list[str],
@@ -351,7 +370,7 @@ def variant_problems(assignment: Assignment, cells: list, root: Path) -> list[st
                 problems.append(f"{relative(assignment.answers, root)} is missing: it computes "
                                 "the answers of the hashed checks")
                 continue
-            answers = load_module(assignment.answers, f"_unit_answers_{assignment.name}")
+            answers = answers_module(assignment)
         problems += [f"{relative(assignment.answers, root)} defines no function {function!r} "
                      f"(named by {manifest} for {name!r})"
                      for function in (variant.answer, variant.span)

@@ -5,9 +5,10 @@ outputs (nothing is re-executed) with Jupyter Book 1 (Sphinx, myst-nb; installed
     python -m robotlab_tools.editions.book [OUT]       build/book by default; open OUT/index.html
 
 The pages come from the student edition (robotlab_tools.editions.student), so the assignments
-appear as released, without solutions or hidden tests: every chapter (notebooks/NN-*.ipynb) in
-order, any other notebook of notebooks/ (a references page, a figure gallery) after them, the
-assignments, and a glossary page made of every Markdown cell whose heading says "Glossary". Each
+appear as released, without solutions or hidden tests: every chapter in the order of the
+chapters' manifests (notebooks/NN-name.toml), any other notebook of notebooks/ (a references
+page, a figure gallery) after them, the assignments in the order of their chapters, and a
+glossary page made of every Markdown cell whose heading says "Glossary". Each
 chapter starts with a link that opens it in a running JupyterLab (``--lab-url``). MathJax is
 served from the site itself: no page loads anything from another host.
 """
@@ -15,7 +16,6 @@ served from the site itself: no page loads anything from another host.
 from __future__ import annotations
 
 import argparse
-import re
 import shutil
 import subprocess
 import sys
@@ -24,6 +24,7 @@ from pathlib import Path
 import nbformat
 import yaml
 
+from robotlab.course import manifests
 from robotlab_tools import ROOT
 
 from .slides import EDITIONS, NODE_MODULES, local_font_awesome
@@ -31,7 +32,6 @@ from .student import student_edition
 
 SPHINX_BUILD = ROOT / ".venv-book" / "bin" / "sphinx-build"
 LAB_URL = "http://localhost:8888/lab/tree/"  # where `python3 course.py lab` serves notebooks/
-CHAPTER = re.compile(r"\d\d-.+\.ipynb")
 MATHJAX = NODE_MODULES / "mathjax" / "es5"
 
 
@@ -74,9 +74,9 @@ def stage(edition: Path, src: Path, lab_url: str) -> str:
     """Write the book's sources into ``src`` (the edition's notebooks, pages, _toc.yml,
     conf.py); the name of its first page."""
     notebooks = sorted((edition / "notebooks").glob("*.ipynb"))
-    chapters = [p for p in notebooks if CHAPTER.fullmatch(p.name)]
+    chapters = [c.notebook for c in manifests.chapters(edition)]
     if not chapters:
-        raise SystemExit(f"no chapter notebooks (NN-name.ipynb) in {edition / 'notebooks'}")
+        raise SystemExit(f"no chapters (manifests NN-name.toml) in {edition / 'notebooks'}")
     others = [p for p in notebooks if p not in chapters]
     for path in notebooks:
         nb = nbformat.read(path, as_version=4)
@@ -88,7 +88,11 @@ def stage(edition: Path, src: Path, lab_url: str) -> str:
                                                               "_static/font-awesome")
         nbformat.write(nb, src / path.name)
     (src / "assignments").mkdir()
-    assignments = sorted((edition / "notebooks" / "assignments").glob("*/*.ipynb"))
+    released = edition / "notebooks" / "assignments"
+    assignments = [released / a.name / a.source.name for a in manifests.assignments(ROOT)]
+    missing = [str(p) for p in assignments if not p.exists()]
+    if missing:
+        raise SystemExit(f"the student edition lacks the released {', '.join(missing)}")
     for path in assignments:
         shutil.copy2(path, src / "assignments" / path.name)
     back = [p.stem for p in others]

@@ -19,6 +19,7 @@ without one is shown as if a heading started a slide and anything else continued
 from __future__ import annotations
 
 import copy
+import html
 import re
 import shutil
 import sys
@@ -27,6 +28,7 @@ from pathlib import Path
 
 import nbformat
 
+from robotlab.course import manifests
 from robotlab_tools import ROOT
 
 EDITIONS = Path(__file__).resolve().parent / "assets"
@@ -165,7 +167,8 @@ def report(path: Path, tall: int = 30) -> tuple[str, int]:
 
 
 def chapters() -> list[Path]:
-    return sorted((ROOT / "notebooks").glob("[0-9][0-9]-*.ipynb"))
+    """Every chapter's notebook, in the order of the chapters' manifests."""
+    return [chapter.notebook for chapter in manifests.chapters(ROOT)]
 
 
 def copy_assets(out: Path) -> None:
@@ -201,7 +204,10 @@ def slides_html(path: Path) -> str:
 
 
 def index_html(paths: list[Path]) -> str:
-    items = "\n".join(f'<li><a href="{p.stem}.slides.html">{p.stem}</a></li>' for p in paths)
+    """The slides' contents page: each chapter's label (its number and title)."""
+    labels = {chapter.name: chapter.label for chapter in manifests.chapters(ROOT)}
+    items = "\n".join(f'<li><a href="{p.stem}.slides.html">'
+                      f'{html.escape(labels.get(p.stem, p.stem))}</a></li>' for p in paths)
     return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             "<title>robotlab slides</title></head>\n<body><h1>robotlab: the chapters as slides"
             "</h1>\n<p>Arrow keys or space advance; <kbd>S</kbd> opens the speaker notes, "

@@ -1,6 +1,7 @@
 """robotlab.course.exercises and the course's assignments, in-process: student ids and variants, the
-checks (right says right, wrong gives a hint), the answer hashes against independently computed
-answers, and every assignment's solution passing every check and hidden test in every variant."""
+checks (right says right, each known wrong answer of an assignment's manifest gets its hint),
+the answer hashes against the answers computed by each assignment's answers.py, and every
+assignment's solution passing every check and hidden test in every variant."""
 
 from __future__ import annotations
 
@@ -16,9 +17,12 @@ import pytest
 
 import robotlab as rl
 from robotlab.course import exercises as ex
+from robotlab.course import manifests
 from robotlab_tools import ROOT
+from robotlab_tools.authoring import units
 
-SOURCES = sorted((ROOT / "course" / "source").glob("*/*.ipynb"))
+ASSIGNMENTS = manifests.assignments()
+SOURCES = [assignment.source for assignment in ASSIGNMENTS]
 
 
 @pytest.fixture(autouse=True)
@@ -139,78 +143,32 @@ def run_notebook(path: Path, answers: dict[str, str] | None = None) -> dict[str,
     return results
 
 
-def variant_count(path: Path) -> int:
-    tasks = [t for t in ex.VARIANTS if any(f'"{t}"' in c.source for c in cells(path))]
-    return max([len(ex.VARIANTS[t]) for t in tasks], default=1)
-
-
-@pytest.mark.parametrize("path", SOURCES, ids=lambda p: p.stem)
-def test_every_solution_passes_every_check_in_every_variant(path, student, monkeypatch):
+@pytest.mark.parametrize("assignment", ASSIGNMENTS, ids=lambda a: a.name)
+def test_every_solution_passes_every_check_in_every_variant(assignment, student, monkeypatch):
     student("any")
-    for k in range(variant_count(path)):
+    for k in range(max([len(v.values) for v in assignment.variants], default=1)):
         monkeypatch.setattr(ex, "variant_index", lambda task, count, k=k: k % count)
-        results = run_notebook(path)
+        results = run_notebook(assignment.source)
         assert set(results.values()) == {"ok"}, (k, results)
 
 
-@pytest.mark.parametrize("path", SOURCES, ids=lambda p: p.stem)
-def test_wrong_answers_get_a_hint_not_a_pass(path, student):
-    """Each answer replaced by a plausible wrong one: its check says 'not right yet' and gives
-    a hint."""
+@pytest.mark.parametrize("assignment", ASSIGNMENTS, ids=lambda a: a.name)
+def test_wrong_answers_get_their_hint_not_a_pass(assignment, student):
+    """Each answer replaced by a known wrong one (its manifest's; the k-th of each task in the
+    k-th run): its check says 'not right yet' and gives the hint the manifest expects."""
     student("anna")
-    answers = {c.metadata["nbgrader"]["grade_id"]: c.source for c in cells(path)
+    answers = {c.metadata["nbgrader"]["grade_id"] for c in cells(assignment.source)
                if c.cell_type == "code" and c.metadata.get("nbgrader", {}).get("solution")}
-    wrong = WRONG[path.stem]
-    assert set(wrong) == set(answers), "a wrong answer for every answer cell"
-    results = run_notebook(path, {gid: src for gid, src in wrong.items()})
-    for gid, message in results.items():
-        assert message.startswith("NotYet: Task ") and "not right yet. Hint: " in message, (
-            gid, message)
-
-
-WRONG = {
-    "dh-table": {
-        "ma-trans": "def ma_trans(alfa, a, d, theta):\n    return np.eye(4)",
-        "planar-3r": "arm3 = rl.planar_3r(1, 1, 1)",
-        "scara": "scara_arm = rl.SerialArm(rl.DHTable([rl.revolute(d=0.5), rl.revolute(a=0.4), "
-                 "rl.prismatic(a=0.25), rl.revolute()]))",
-        "frame4": "frame4_origin = (16.0, 1.0)",
-    },
-    "forward-kinematics": {
-        "predict": "predicted = (7.0, 0.0)",
-        "closed-form": "def tool_xy(q):\n    return 7.0, 0.0",
-        "jacobian": "def planar_jacobian(q):\n    return np.zeros((3, 5))",
-        "singular": "blocked_direction = theta1_singular + 90",
-    },
-    "trajectories": {
-        "circle": "program = tr.JointProgram([0.0, 0.0], [tr.Segment(10, {'theta1': 2 * np.pi})],"
-                  " names=['theta1', 'theta2'])",
-        "trapezoid": "def trapezoid_move(dq, vmax, amax):\n    return 2 * abs(dq) / vmax, 0.25",
-        "sync": "sync_program = tr.JointProgram(np.zeros(5), [tr.Segment(100, {'theta2': 1.0, "
-                "'d4': 1.0})], names, profile=tr.trapezoid(0.25))",
-        "quintic": "peak_acceleration = 6 * delta_quintic / T_quintic**2",
-    },
-    "inverse-kinematics": {
-        "theta2": "def theta2(x, y, L1, L2, branch=1):\n    return np.arccos((x**2 + y**2 - L1**2"
-                  " - L2**2) / (2 * L1 * L2))",
-        "ik-2r": "def ik_2r(x, y, L1, L2, branch=1):\n    t2 = theta2(x, y, L1, L2, branch)\n"
-                 "    return t2, t2",
-        "theta3": "def theta3(th1, th2, phi):\n    return phi - th1 - th2",
-        "branch": "theta2_left = np.degrees(np.arccos((x_branch**2 + y_branch**2 - 128) / 128))",
-    },
-    "ik-trajectory": {
-        "frame3": "def frame3_pose(x, y, psi, d4, theta5):\n    return x, y, psi",
-        "limits": "q_reach = rl.ik_tool(arm, *target_reach, [2.5, 0.0], branch=-1)",
-        "self-motion": "def self_motion(q):\n    return np.array([0, 0, 0, 1.0, 0])",
-        "distance": "frame3_distance = np.hypot(x_corner, y_corner)",
-    },
-    "statics": {
-        "by-hand": "tau_by_hand = [L2_hand * fx_hand, L2_hand * fx_hand]",
-        "jt-f": "def loads_jt(arm, q, force):\n    return arm.jacobian(q)[:3].T @ np.ones(3)",
-        "gravity": "def holding_torques(q, m):\n    return [-9.81 * m * 3, -9.81 * m]",
-        "unload": "unloading_force = [0.0, 1.0, 0.0]",
-    },
-}
+    tasks = [t for t in assignment.tasks if t.graded == "auto"]
+    assert {t.id for t in tasks} == answers, "a wrong answer for every answer cell"
+    for k in range(max(len(t.wrong) for t in tasks)):
+        wrong = {t.id: t.wrong[min(k, len(t.wrong) - 1)] for t in tasks}
+        results = run_notebook(assignment.source, {i: w.answer for i, w in wrong.items()})
+        assert set(results) == {t.grade_id for t in tasks}
+        for task in tasks:
+            message = results[task.grade_id]
+            assert message.startswith("NotYet: Task "), (task.id, message)
+            assert f"not right yet. Hint: {wrong[task.id].hint}" in message, (task.id, message)
 
 
 # Programs that claim what they do not do: the checks sample a program rebuilt from the data.
@@ -255,26 +213,11 @@ def test_close_wants_the_expected_shape():
 
 
 def hashed_answers() -> dict[str, tuple[int, list]]:
-    """Every hashed check's answers, one per variant, computed here from robotlab and the
-    variants independently of the notebooks: task -> (decimals of its check, answers)."""
-    arm = rl.report_arm()
-    return {
-        "dh-frame4": (2, [arm.frames([np.radians(t), 0, 0, d, 0])[4][:2, 3]
-                          for t, d in ex.VARIANTS["dh-frame4"]]),
-        "fk-predict": (2, [arm.fk([np.radians(t1), 0, 0, d4, np.radians(t5)])[:2, 3]
-                           for t1, d4, t5 in ex.VARIANTS["fk-predict"]]),
-        "fk-singular": (3, [t % 180 for t in ex.VARIANTS["fk-singular"]]),
-        "traj-quintic": (4, [10 / np.sqrt(3) * d / T**2 for d, T in ex.VARIANTS["traj-quintic"]]),
-        "ikt-frame3": (4, [np.hypot(x - 9, y - 2.5) for x, y in ex.VARIANTS["ikt-frame3"]]),
-        "statics-gravity": (2, [rl.joint_loads(rl.planar_2r(2, 1),
-            np.radians([a, b]), [0, 9.81 * m, 0], frame="base")
-            for m, a, b in ex.VARIANTS["statics-gravity"]]),
-        "statics-hand": (2, [rl.joint_loads(rl.planar_2r(L1, L2), [0, np.pi / 2], [fx, fy, 0],
-                                                              frame="base")
-                             for L1, L2, fx, fy in ex.VARIANTS["statics-hand"]]),
-        "ik-branch": (3, [np.degrees(rl.ik_frame3(arm, x, y, 0.0, branch=-1)[1])
-                          for x, y in ex.VARIANTS["ik-branch"]]),
-    }
+    """Every hashed check's answers, one per variant, computed by the function of its
+    assignment's answers.py that the manifest names (robotlab from the variant's numbers,
+    independently of the notebooks): task -> (decimals of its check, answers)."""
+    return {variant.name: (variant.decimals, units.variant_answers(assignment, variant))
+            for assignment in ASSIGNMENTS for variant in assignment.variants if variant.answer}
 
 
 HASHED_CHECK = re.compile(r'answer_hashes = \[[^\]]*?\n((?:\s+"[0-9a-f]{32}",?)+\s*)\]\s*'
@@ -363,21 +306,10 @@ def test_guessing_through_the_check_stops_after_three_answers(student, tmp_path)
 
 
 # The range a guesser would have to sweep for each hashed check, for its easiest variant (the
-# one with the smallest range), from what the task tells the student.
+# one with the smallest range), from what the task tells the student: each manifest's span.
 def sweep_ranges() -> dict[str, list[float]]:
-    hand = [((L1 + L2) * np.hypot(fx, fy), L2 * np.hypot(fx, fy))  # |tau_1|, |tau_2| at most
-            for L1, L2, fx, fy in ex.VARIANTS["statics-hand"]]
-    gravity = [(9.81 * m * 3, 9.81 * m) for m, _, _ in ex.VARIANTS["statics-gravity"]]
-    return {
-        "dh-frame4": [42, 42],  # frame 4 within 16 + 4.5 m of the base
-        "fk-predict": [38, 38],  # the tool within 11 + 4 + 4 m of the base
-        "fk-singular": [180],  # an angle in [0, 180)
-        "traj-quintic": [10 * min(d / T**2 for d, T in ex.VARIANTS["traj-quintic"])],  # < 10 Δ/T²
-        "ikt-frame3": [25],  # frame 3 within the arm's reach
-        "ik-branch": [180],  # an angle of one sign
-        "statics-hand": [2 * v for v in min(hand, key=np.prod)],
-        "statics-gravity": [2 * v for v in min(gravity, key=np.prod)],
-    }
+    return {variant.name: units.variant_span(assignment, variant)
+            for assignment in ASSIGNMENTS for variant in assignment.variants if variant.span}
 
 
 SWEEP_HASHES = 100_000  # at 0.1 s a hash (HASH_ROUNDS = 200 000 here): 2.8 hours of a core
@@ -392,6 +324,7 @@ def test_sweeping_a_hashed_answer_offline_costs_hours():
 
     assert ex.HASH_ROUNDS >= 200_000
     checks = source_checks()
+    assert sorted(sweep_ranges()) == sorted(checks)  # every hashed check's range is known
     for task, spans in sweep_ranges().items():
         decimals = checks[task][0]
         candidates = np.prod([span * 10**decimals for span in spans])

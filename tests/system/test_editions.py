@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 import robotlab as rl
+from robotlab.course import manifests
 from robotlab_tools import ROOT
 from robotlab_tools.editions import slides
 from robotlab_tools.testing.browser import (
@@ -34,7 +35,7 @@ from robotlab_tools.testing.browser import (
 
 ARTIFACTS = ROOT / "tests" / "browser-artifacts"
 CHAPTERS = slides.chapters()
-ASSIGNMENTS = sorted(p.name for p in (ROOT / "course" / "source").iterdir() if p.is_dir())
+ASSIGNMENTS = [assignment.name for assignment in manifests.assignments()]
 
 playwright_api = require_chromium()
 expect = playwright_api.expect
@@ -175,6 +176,19 @@ def test_book_chapter_renders(watched, book_dir, chapter):
             f"{chapter.stem}: no link to {other.stem}"
     live = page.locator("a", has_text="open this chapter in JupyterLab")
     assert live.get_attribute("href") == f"http://localhost:8888/lab/tree/{chapter.name}"
+
+
+def test_book_and_slides_list_the_units_in_the_manifests_order(watched, book_dir, slides_dir):
+    """The book's navigation: the chapters in their manifests' order, then the assignments in
+    their chapters' order; the slides' index: each chapter by its number and title."""
+    watched.open(book_dir / f"{CHAPTERS[1].stem}.html")
+    nav = watched.page.locator("nav.bd-docs-nav a")
+    pages = [Path(nav.nth(i).get_attribute("href")).stem for i in range(nav.count())]
+    units = [p.stem for p in CHAPTERS[2:]] + ASSIGNMENTS  # the root and this page aside
+    assert [p for p in pages if p in units] == units, pages
+    index = (slides_dir / "index.html").read_text(encoding="utf-8")
+    labels = [c.label for c in manifests.chapters()]
+    assert re.findall(r'\.slides\.html">([^<]*)</a>', index) == labels
 
 
 @pytest.mark.parametrize("assignment", ASSIGNMENTS)

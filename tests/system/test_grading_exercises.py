@@ -21,34 +21,19 @@ import nbformat
 import numpy as np
 import pytest
 from graded_course import ROOT, answer_cells, graded_cells, released_course, submission
-from test_exercises import FAKE_CIRCLE, FAKE_SYNC, WRONG
+from test_exercises import FAKE_CIRCLE, FAKE_SYNC
 
 import robotlab as rl
 from robotlab.course import exercises as ex
+from robotlab.course import manifests
 from robotlab_tools.editions.student import FORBIDDEN, INSTRUCTOR_PLUGINS, student_edition
 from robotlab_tools.grading import autograde, course_folder
 from robotlab_tools.grading.solutions import SOLUTIONS_ID, solutions
 
-# Every graded cell of every assignment: (grade id, points, how graded).
-TASKS = {
-    "dh-table": [("test-ma-trans", 2, "auto"), ("test-planar-3r", 3, "auto"),
-                 ("test-scara", 4, "auto"), ("test-frame4", 3, "auto"),
-                 ("explain-conventions", 3, "manual")],
-    "forward-kinematics": [("test-predict", 3, "auto"), ("test-closed-form", 3, "auto"),
-                           ("test-jacobian", 4, "auto"), ("test-singular", 2, "auto"),
-                           ("explain-singular", 3, "manual")],
-    "trajectories": [("test-circle", 3, "auto"), ("test-trapezoid", 3, "auto"),
-                     ("test-sync", 4, "auto"), ("test-quintic", 2, "auto"),
-                     ("explain-profiles", 3, "manual")],
-    "inverse-kinematics": [("test-theta2", 4, "auto"), ("test-ik-2r", 3, "auto"),
-                           ("test-theta3", 3, "auto"), ("test-branch", 2, "auto"),
-                           ("explain-branches", 3, "manual")],
-    "ik-trajectory": [("test-frame3", 3, "auto"), ("test-limits", 3, "auto"),
-                      ("test-self-motion", 4, "auto"), ("test-distance", 2, "auto"),
-                      ("explain-redundancy", 3, "manual")],
-    "statics": [("test-by-hand", 3, "auto"), ("test-jt-f", 3, "auto"), ("test-gravity", 3, "auto"),
-                ("test-unload", 3, "auto"), ("explain-statics", 3, "manual")],
-}
+# Every graded cell of every assignment: (grade id, points, how graded), from its manifest.
+ASSIGNMENTS = {assignment.name: assignment for assignment in manifests.assignments()}
+TASKS = {name: [(task.grade_id, task.points, "manual" if task.graded == "hand" else "auto")
+                for task in assignment.tasks] for name, assignment in ASSIGNMENTS.items()}
 AUTO = {name: sum(p for _, p, how in tasks if how == "auto") for name, tasks in TASKS.items()}
 TOTAL = {name: sum(p for _, p, _ in tasks) for name, tasks in TASKS.items()}
 STUDENT_ENV = {"ROBOTLAB_STUDENT_ID": "validator"}
@@ -131,7 +116,10 @@ def hard_coded(course: Path, student: str):
     return nb
 
 
-# The partial submission: the first answer of every assignment wrong (from test_exercises).
+# Each answer cell's first known wrong answer (the manifests'); the partial submission: the
+# first answer of every assignment wrong.
+WRONG = {name: {task.id: task.wrong[0].answer for task in assignment.tasks if task.wrong}
+         for name, assignment in ASSIGNMENTS.items()}
 FIRST_WRONG = {name: next(iter(wrong.items())) for name, wrong in WRONG.items()}
 
 
@@ -150,17 +138,30 @@ def patcher(course: Path):
 # --- the robustness cases, on every assignment ------------------------------------------------
 # Each function turns a copy of an assignment's notebook into the case (a student of that
 # name hands it in for every assignment). What each case deserves: robust_expected().
+def renamable_function(name: str) -> tuple[str, str]:
+    """The first task of ``name`` that asks for a function no other code cell of the source
+    uses (renamed in "renamed"): its answer cell's grade id and the function's name."""
+    nb = nbformat.read(ASSIGNMENTS[name].source, as_version=4)
+    for task in ASSIGNMENTS[name].tasks:
+        answer = answer_cells(nb).get(task.id)
+        for function in task.names:
+            if answer is None or f"def {function}(" not in answer.source:
+                continue
+            test = graded_cells(nb).get(task.grade_id)
+            if not any(function in c.source for c in nb.cells
+                       if c.cell_type == "code" and c not in (answer, test)):
+                return task.id, function
+    raise AssertionError(f"{name}: no task asks for a function that only its own cells use")
+
+
 # A function of each assignment whose answer cell nothing else uses (renamed in "renamed").
-FUNCTIONS = {"dh-table": ("ma-trans", "ma_trans"),
-             "forward-kinematics": ("closed-form", "tool_xy"),
-             "trajectories": ("trapezoid", "trapezoid_move"),
-             "inverse-kinematics": ("ik-2r", "ik_2r"),
-             "ik-trajectory": ("frame3", "frame3_pose"), "statics": ("jt-f", "loads_jt")}
+FUNCTIONS = {name: renamable_function(name) for name in ASSIGNMENTS}
 
 
 def concept_answer(name: str) -> str:
-    """The answer cell of task 4, the conceptual question: a value no later cell uses."""
-    return TASKS[name][3][0].removeprefix("test-")
+    """The answer cell of the conceptual question (its manifest's): a value no later cell
+    uses."""
+    return next(task.id for task in ASSIGNMENTS[name].tasks if task.concept)
 
 
 def raises(nb, name):
