@@ -6,6 +6,11 @@
     python3 course.py test --fast   the author's loop: the unit and content tiers only
     python3 course.py execute [NOTEBOOK|TWIN ...]  update notebooks from their text twins
                                  (.md) and re-execute them in a fresh kernel (authors)
+    python3 course.py units [--write]   check every chapter and assignment against its
+                                 manifest, list what is left to write (--write: robotlab's
+                                 variants.json from the assignments' manifests)
+    python3 course.py new-chapter NN name "Title"     a new chapter with all its parts
+    python3 course.py new-assignment name --chapter NN   a new assignment with all its parts
     python3 course.py bench      run the benchmarks and print their table
     python3 course.py bench-hub  measure the class hub: 30 servers, grading (root only)
     python3 course.py slides [--check [NOTEBOOK ...]]  every chapter as offline reveal.js
@@ -218,12 +223,24 @@ def hub(args: list[str]) -> None:
     tool("hub.server")(args)
 
 
+def scaffold(kind: str):
+    """``new-chapter`` or ``new-assignment``: robotlab_tools.authoring.scaffold's ``kind``."""
+    def run_scaffold(args: list[str]) -> None:
+        tool("authoring.scaffold")([kind, *args])
+    return run_scaffold
+
+
 COMMANDS = {"lab": lab, "test": test, "execute": tool("authoring.execute"), "bench": bench,
+            "units": tool("authoring.units"), "new-chapter": scaffold("chapter"),
+            "new-assignment": scaffold("assignment"),
             "validate": tool("grading.validate"), "slides": slides, "book": book,
             "student-edition": tool("editions.student"), "autograde": tool("grading.autograde"),
             "solutions": tool("grading.solutions"), "bench-hub": bench_hub, "hub": hub}
 # What each command needs besides robotlab (the student edition: notebooks, validate.py).
 NEEDS = {"lab": "notebooks", "test": "tests", "execute": "robotlab_tools/authoring/execute.py",
+         "units": "robotlab_tools/authoring/units.py",
+         "new-chapter": "robotlab_tools/authoring/scaffold.py",
+         "new-assignment": "robotlab_tools/authoring/scaffold.py",
          "bench": "benchmarks/run.py", "validate": "robotlab_tools/grading/validate.py",
          "slides": "robotlab_tools/editions/slides.py",
          "book": "robotlab_tools/editions/book.py",

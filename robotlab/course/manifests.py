@@ -188,16 +188,25 @@ def read(path: Path) -> dict:
         raise ManifestError(f"{path}: not valid TOML ({error})") from None
 
 
-def field(data: dict, key: str, kind: type | tuple[type, ...], where: str, default=...):
-    """``data[key]``, which must be a ``kind``; ``where`` names the manifest (and table)."""
+KINDS = {str: "text in quotes", int: "a whole number", bool: "true or false", list: "a list",
+         dict: "a table"}
+
+
+def field(data: dict, key: str, kind: type, where: str, default=...):
+    """``data[key]``, which must be a ``kind``; ``where`` names the manifest (and table).
+
+    >>> field({"points": "3"}, "points", int, "a.toml")
+    Traceback (most recent call last):
+    ...
+    robotlab.course.manifests.ManifestError: a.toml: 'points' must be a whole number, got '3'
+    """
     if key not in data:
         if default is not ...:
             return default
         raise ManifestError(f"{where}: {key!r} is missing")
     value = data[key]
     if not isinstance(value, kind) or (isinstance(value, bool) and kind is not bool):
-        names = " or ".join(k.__name__ for k in (kind if isinstance(kind, tuple) else (kind,)))
-        raise ManifestError(f"{where}: {key!r} must be a {names}, got {value!r}")
+        raise ManifestError(f"{where}: {key!r} must be {KINDS[kind]}, got {value!r}")
     return value
 
 

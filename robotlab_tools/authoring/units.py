@@ -107,16 +107,22 @@ def variant_span(assignment: Assignment, variant: Variant) -> list[float]:
     return getattr(answers_module(assignment), variant.span)(variant.values)
 
 
-def sequence_problems(where: str, theirs: list[str], what: str, ours: list[str],
-                      listed: str) -> list[str]:
-    """What differs between two lists of ids: ``theirs`` (what ``where`` ``what``, e.g. "asks")
-    and ``ours`` (what the manifest ``listed``)."""
-    problems = [f"{where} {what} {i!r}, which its manifest does not list" for i in theirs
+def sequence_problems(where: str, theirs: list[str], ours: list[str], does: str,
+                      do: str) -> list[str]:
+    """What differs between the ids ``where`` has (``theirs``: what it ``does``, e.g. "asks")
+    and those its manifest lists (``ours``).
+
+    >>> for line in sequence_problems("a.md", ["1", "3"], ["1", "2"], "asks", "ask"):
+    ...     print(line)
+    a.md asks '3', which its manifest does not list
+    a.md: its manifest lists '2', which it does not ask
+    """
+    problems = [f"{where} {does} {i!r}, which its manifest does not list" for i in theirs
                 if i not in ours]
-    problems += [f"{where}: its manifest {listed} {i!r}, which it does not {what.rstrip('s')}"
+    problems += [f"{where}: its manifest lists {i!r}, which it does not {do}"
                  for i in ours if i not in theirs]
     if not problems and theirs != ours:
-        problems.append(f"{where} {what} {theirs}, in another order than its manifest lists "
+        problems.append(f"{where} {does} {theirs}, in another order than its manifest lists "
                         f"them, {ours}")
     return problems
 
@@ -128,8 +134,8 @@ def question_problems(chapter: Chapter, cells: list, root: Path) -> list[str]:
     text = "\n".join(c.source for c in cells)
     problems = [f"{twin}: question id {q!r} is not of the form \"{chapter.number}.k\""
                 for q in chapter.questions if not re.fullmatch(rf"{chapter.number}\.\d+", q)]
-    problems += sequence_problems(twin, ASKED.findall(text), "asks", list(chapter.questions),
-                                  "lists")
+    problems += sequence_problems(twin, ASKED.findall(text), list(chapter.questions), "asks",
+                                  "ask")
     problems += [f"{twin} asks {q!r} with no answer cell `quiz.answer(\"{q}\", None)` after it"
                  for q in chapter.questions if f'quiz.answer("{q}", None)' not in text]
     module = root / "robotlab" / "course" / "questions" / f"ch{chapter.number}.py"
@@ -142,8 +148,8 @@ def question_problems(chapter: Chapter, cells: list, root: Path) -> list[str]:
         defined = [q.id for q in load_module(module, f"_unit_ch{chapter.number}").QUESTIONS]
     except Exception as error:  # a module that does not import is a problem of the unit
         return [*problems, f"{relative(module, root)} does not load: {error!r}"]
-    return problems + sequence_problems(relative(module, root), sorted(defined), "defines",
-                                        sorted(chapter.questions), "lists")  # in any order
+    return problems + sequence_problems(relative(module, root), sorted(defined),  # any order
+                                        sorted(chapter.questions), "defines", "define")
 
 
 def figure_problems(chapter: Chapter, cells: list, root: Path) -> list[str]:
@@ -158,7 +164,8 @@ def figure_problems(chapter: Chapter, cells: list, root: Path) -> list[str]:
     marked = [c.metadata["figure"] for c in cells if "figure" in c.metadata]
     problems += [f"{twin}: {marked.count(i)} cells are marked `figure: {i}`" for i in
                  sorted(set(marked)) if marked.count(i) > 1]
-    problems += sequence_problems(twin, marked, "marks the figure", ids, "lists")
+    problems += sequence_problems(twin, marked, ids, "marks the figure",
+                                  "mark (no code cell has `figure: ID` in its metadata)")
     if problems or not chapter.notebook.exists():
         return problems
     notebook = relative(chapter.notebook, root)
@@ -281,8 +288,8 @@ def task_problems(assignment: Assignment, cells: list, root: Path) -> list[str]:
                "auto" if c.cell_type == "code" else "hand")
               for c in cells if c.metadata.get("nbgrader", {}).get("grade")]
     ours = [(t.grade_id, t.points, t.graded) for t in assignment.tasks]
-    problems = sequence_problems(twin, [g for g, _, _ in graded], "grades the cell",
-                                 [g for g, _, _ in ours], "lists")
+    problems = sequence_problems(twin, [g for g, _, _ in graded], [g for g, _, _ in ours],
+                                 "grades the cell", "grade (no cell has that grade_id)")
     for (grade_id, points, how), task in zip(graded, assignment.tasks, strict=False):
         if grade_id != task.grade_id:
             continue
@@ -346,7 +353,7 @@ def variant_problems(assignment: Assignment, cells: list, root: Path) -> list[st
     text = "\n".join(c.source for c in cells)
     ours = {v.name: v for v in assignment.variants}
     problems = sequence_problems(twin, list(dict.fromkeys(USED_VARIANT.findall(text))),
-                                 "uses the variant", list(ours), "lists")
+                                 list(ours), "uses the variant", "use (ex.variant)")
     problems += [f"{manifest}: variant {v.name!r} has {len(v.values)} entries (a variant "
                  "table needs at least 2)" for v in assignment.variants if len(v.values) < 2]
     hashed = dict(HASHED_CHECK.findall(text))
@@ -484,13 +491,13 @@ def main(args: list[str]) -> int:
     if args[:1] == ["--write"]:
         print(f"wrote {write_variants()}")
     for chapter in manifests.chapters():
-        print(f"chapter {chapter.label}: {len(chapter.questions)} questions, "
-              f"{len(chapter.figures)} figures")
+        print(f"chapter {chapter.label}: questions {len(chapter.questions)}, figures "
+              f"{len(chapter.figures)}")
     for assignment in manifests.assignments():
-        print(f"assignment {assignment.name} (chapter {assignment.chapter}): "
-              f"{len(assignment.tasks)} tasks, {assignment.auto_points} points automatic + "
-              f"{assignment.total_points - assignment.auto_points} by hand, "
-              f"{len(assignment.variants)} variant tables")
+        print(f"assignment {assignment.name} (chapter {assignment.chapter}): tasks "
+              f"{len(assignment.tasks)}, points {assignment.auto_points} automatic + "
+              f"{assignment.total_points - assignment.auto_points} by hand, variant tables "
+              f"{len(assignment.variants)}")
     found, left = problems(), to_write()
     if found:
         print("\nProblems (fix each, then run this again):\n" + "\n".join(found))
