@@ -6,6 +6,7 @@ line that says where and what."""
 from __future__ import annotations
 
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -232,10 +233,11 @@ def test_a_manifest_without_a_field_or_with_a_wrong_type(course):
 
 
 def test_what_is_left_to_write_is_listed_by_file_and_line(course):
+    before = units.to_write(course)
     twin = course / "notebooks/02-forward-kinematics.md"
     edit(twin, "## Key takeaways\n", f"## Key takeaways\n\n{units.TO_WRITE} one more.\n")
     number = twin.read_text(encoding="utf-8").splitlines().index(f"{units.TO_WRITE} one more.")
-    assert units.to_write(course) == [
+    assert [line for line in units.to_write(course) if line not in before] == [
         f"notebooks/02-forward-kinematics.md:{number + 1}: {units.TO_WRITE} one more."]
 
 
@@ -248,3 +250,24 @@ def test_the_variants_a_student_gets_are_the_manifests():
             assert ex.VARIANTS[variant.name] == list(variant.values)
     with pytest.raises(ValueError, match=r"no assignment 'nope': the assignments are \["):
         manifests.assignment("nope")
+
+
+@pytest.mark.parametrize(("make", "message"), [
+    (lambda s: s.new_chapter("02", "more-kinematics", "More"),
+     "not made: chapter 02 exists (02-forward-kinematics)"),
+    (lambda s: s.new_chapter("7", "dynamics", "Dynamics"),
+     "not made: the chapter number must have two digits, like 07 (got '7')"),
+    (lambda s: s.new_chapter("07", "Dynamics", "Dynamics"),
+     "not made: the name must be lowercase words joined by '-', like dynamics (got 'Dynamics')"),
+    (lambda s: s.new_assignment("statics", "06"), "not made: course/source/statics exists"),
+    (lambda s: s.new_assignment("dynamics", "42"),
+     "not made: no chapter 42: the chapters are [0, 1, 2"),
+])
+def test_the_scaffolds_refuse_what_exists_or_is_misnamed_before_writing(make, message):
+    """(Making a whole unit is tests/system/test_scaffolds.py, in a copy of the repository.)"""
+    from robotlab_tools.authoring import scaffold
+
+    before = sorted(p for p in ROOT.glob("notebooks/*") if p.is_file())
+    with pytest.raises(SystemExit, match="^" + re.escape(message)):
+        make(scaffold)
+    assert sorted(p for p in ROOT.glob("notebooks/*") if p.is_file()) == before
