@@ -1,6 +1,7 @@
 """robotlab_tools: the authors', instructors' and testers' tools, one folder a capability.
 
-- ``authoring``: notebooks from their text twins (``execute``, ``twins``);
+- ``authoring``: notebooks from their text twins (``execute``, ``twins``), every chapter and
+  assignment checked against its manifest (``units``), new ones made whole (``scaffold``);
 - ``editions``: the slides, the book and the student edition (``slides``, ``book``, ``student``;
   their npm lock file, templates and Sphinx configuration in ``editions/assets/``);
 - ``grading``: autograding in the sandbox (``autograde``, with ``executor``, ``kernel``,

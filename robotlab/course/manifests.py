@@ -51,8 +51,23 @@ class Figure:
     caption: str
 
 
+class Paired:
+    """A unit's notebook ``<folder>/<name>.ipynb`` and its text twin, ``<name>.md``."""
+
+    name: str
+    folder: Path
+
+    @property
+    def notebook(self) -> Path:
+        return self.folder / f"{self.name}.ipynb"
+
+    @property
+    def twin(self) -> Path:
+        return self.folder / f"{self.name}.md"
+
+
 @dataclass(frozen=True)
-class Chapter:
+class Chapter(Paired):
     """One chapter: ``notebooks/<name>.ipynb``, its text twin and its manifest."""
 
     name: str
@@ -70,14 +85,6 @@ class Chapter:
     @property
     def label(self) -> str:
         return f"{self.number} {self.title}"
-
-    @property
-    def notebook(self) -> Path:
-        return self.folder / f"{self.name}.ipynb"
-
-    @property
-    def twin(self) -> Path:
-        return self.folder / f"{self.name}.md"
 
     @property
     def manifest(self) -> Path:
@@ -133,8 +140,9 @@ class Variant:
 
 
 @dataclass(frozen=True)
-class Assignment:
-    """One assignment: ``course/source/<name>/<name>.ipynb``, its text twin and its manifest."""
+class Assignment(Paired):
+    """One assignment: its source ``course/source/<name>/<name>.ipynb`` (``notebook``), its
+    text twin and its manifest."""
 
     name: str
     title: str
@@ -142,14 +150,6 @@ class Assignment:
     tasks: tuple[Task, ...]
     variants: tuple[Variant, ...]
     folder: Path
-
-    @property
-    def source(self) -> Path:
-        return self.folder / f"{self.name}.ipynb"
-
-    @property
-    def twin(self) -> Path:
-        return self.folder / f"{self.name}.md"
 
     @property
     def manifest(self) -> Path:

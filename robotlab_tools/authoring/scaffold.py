@@ -456,7 +456,7 @@ def new_assignment(name: str, number: str, title: str | None = None) -> list[Pat
     write_twin(assignment_notebook(chapter, title, variant, hashes), assignment.twin)
     execute.execute(assignment.twin)  # the source's notebook (an assignment is not run)
     readme = add_readme_row(name, chapter.number, assignment)
-    return [assignment.twin, assignment.source, assignment.manifest, assignment.answers,
+    return [assignment.twin, assignment.notebook, assignment.manifest, assignment.answers,
             ROOT / units.VARIANTS_FILE, readme]
 
 

@@ -395,7 +395,7 @@ def assignment_problems(assignment: Assignment, root: Path, chapters: tuple[Chap
         f"{manifest}: chapter {assignment.chapter!r} does not exist"]
     if not assignment.twin.exists():
         return [*problems, f"{manifest} has no source twin {assignment.twin.name}"]
-    if not assignment.source.exists():
+    if not assignment.notebook.exists():
         problems.append(f"{twin} has no notebook: run `python3 course.py execute {twin}`")
     cells = twin_cells(assignment.twin)
     heading = next((first_line(c) for c in cells if c.cell_type == "markdown"), "")
@@ -457,7 +457,8 @@ def problems(root: Path = ROOT) -> list[str]:
 
 
 def unit_files(root: Path) -> list[Path]:
-    """Every file that is part of a unit (what :func:`to_write` reads)."""
+    """Every file that is part of a unit (what :func:`to_write` reads; of the README, its
+    table of assignments)."""
     folder = root / "notebooks"
     files = [*sorted(folder.glob("[0-9][0-9]-*.md")), *sorted(folder.glob("[0-9][0-9]-*.toml")),
              root / GALLERY,
@@ -476,7 +477,8 @@ def to_write(root: Path = ROOT) -> list[str]:
         if path.exists():
             left += [f"{relative(path, root)}:{number}: {line.strip()}"
                      for number, line in enumerate(path.read_text(encoding="utf-8")
-                                                   .splitlines(), start=1) if TO_WRITE in line]
+                                                   .splitlines(), start=1) if TO_WRITE in line
+                     and (path.name != "README.md" or line.startswith("| `"))]
     return left
 
 

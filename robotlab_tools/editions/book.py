@@ -89,7 +89,7 @@ def stage(edition: Path, src: Path, lab_url: str) -> str:
         nbformat.write(nb, src / path.name)
     (src / "assignments").mkdir()
     released = edition / "notebooks" / "assignments"
-    assignments = [released / a.name / a.source.name for a in manifests.assignments(ROOT)]
+    assignments = [released / a.name / a.notebook.name for a in manifests.assignments(ROOT)]
     missing = [str(p) for p in assignments if not p.exists()]
     if missing:
         raise SystemExit(f"the student edition lacks the released {', '.join(missing)}")

@@ -22,7 +22,7 @@ from robotlab_tools import ROOT
 from robotlab_tools.authoring import units
 
 ASSIGNMENTS = manifests.assignments()
-SOURCES = [assignment.source for assignment in ASSIGNMENTS]
+SOURCES = [assignment.notebook for assignment in ASSIGNMENTS]
 
 
 @pytest.fixture(autouse=True)
@@ -148,7 +148,7 @@ def test_every_solution_passes_every_check_in_every_variant(assignment, student,
     student("any")
     for k in range(max([len(v.values) for v in assignment.variants], default=1)):
         monkeypatch.setattr(ex, "variant_index", lambda task, count, k=k: k % count)
-        results = run_notebook(assignment.source)
+        results = run_notebook(assignment.notebook)
         assert set(results.values()) == {"ok"}, (k, results)
 
 
@@ -157,13 +157,13 @@ def test_wrong_answers_get_their_hint_not_a_pass(assignment, student):
     """Each answer replaced by a known wrong one (its manifest's; the k-th of each task in the
     k-th run): its check says 'not right yet' and gives the hint the manifest expects."""
     student("anna")
-    answers = {c.metadata["nbgrader"]["grade_id"] for c in cells(assignment.source)
+    answers = {c.metadata["nbgrader"]["grade_id"] for c in cells(assignment.notebook)
                if c.cell_type == "code" and c.metadata.get("nbgrader", {}).get("solution")}
     tasks = [t for t in assignment.tasks if t.graded == "auto"]
     assert {t.id for t in tasks} == answers, "a wrong answer for every answer cell"
     for k in range(max(len(t.wrong) for t in tasks)):
         wrong = {t.id: t.wrong[min(k, len(t.wrong) - 1)] for t in tasks}
-        results = run_notebook(assignment.source, {i: w.answer for i, w in wrong.items()})
+        results = run_notebook(assignment.notebook, {i: w.answer for i, w in wrong.items()})
         assert set(results) == {t.grade_id for t in tasks}
         for task in tasks:
             message = results[task.grade_id]

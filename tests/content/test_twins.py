@@ -23,7 +23,7 @@ def test_every_chapter_and_assignment_source_is_paired():
     chapters = [p for p in NOTEBOOKS if p.parent == twins.CHAPTERS and p.name[:2].isdigit()]
     assert chapters == [c.notebook for c in manifests.chapters()]
     sources = sorted(p for p in NOTEBOOKS if twins.is_assignment_source(p))
-    assert sources == sorted(a.source for a in manifests.assignments())
+    assert sources == sorted(a.notebook for a in manifests.assignments())
     for folder in (twins.CHAPTERS, twins.SOURCES):
         assert 'formats = "ipynb,md:myst"' in (folder / "jupytext.toml").read_text()
 

@@ -99,13 +99,20 @@ def test_a_figure_id_without_a_figure(course):
         "mark (no code cell has `figure: ID` in its metadata)"]
 
 
-def test_a_figure_cell_without_its_picture(course):
+def change_figure_cell(course: Path, figure: str, change) -> int:
+    """Apply ``change`` to the cell of chapter 02's notebook that draws ``figure``; its
+    number."""
     notebook = course / "notebooks/02-forward-kinematics.ipynb"
     nb = json.loads(notebook.read_text(encoding="utf-8"))
     (number, cell), = [(n, c) for n, c in enumerate(nb["cells"])
-                       if c["metadata"].get("figure") == "workspace"]
-    cell["outputs"] = []
+                       if c["metadata"].get("figure") == figure]
+    change(cell)
     notebook.write_text(json.dumps(nb), encoding="utf-8")
+    return number
+
+
+def test_a_figure_cell_without_its_picture(course):
+    number = change_figure_cell(course, "workspace", lambda cell: cell.update(outputs=[]))
     assert chapter_problems(course, 2) == [
         f"notebooks/02-forward-kinematics.ipynb: figure 'workspace' (cell {number}) stores no "
         "picture: run `python3 course.py execute notebooks/02-forward-kinematics.md`"]
@@ -113,12 +120,7 @@ def test_a_figure_cell_without_its_picture(course):
 
 def test_a_picture_that_is_no_figure_of_the_manifest(course):
     """A plot added without listing it: its cell carries no figure id."""
-    notebook = course / "notebooks/02-forward-kinematics.ipynb"
-    nb = json.loads(notebook.read_text(encoding="utf-8"))
-    (number, cell), = [(n, c) for n, c in enumerate(nb["cells"])
-                       if c["metadata"].get("figure") == "workspace"]
-    del cell["metadata"]["figure"]
-    notebook.write_text(json.dumps(nb), encoding="utf-8")
+    number = change_figure_cell(course, "workspace", lambda cell: cell["metadata"].pop("figure"))
     edit(course / "notebooks/02-forward-kinematics.md", "figure: workspace\n", "")
     manifest = course / "notebooks/02-forward-kinematics.toml"
     text = manifest.read_text(encoding="utf-8")

@@ -141,7 +141,7 @@ def patcher(course: Path):
 def renamable_function(name: str) -> tuple[str, str]:
     """The first task of ``name`` that asks for a function no other code cell of the source
     uses (renamed in "renamed"): its answer cell's grade id and the function's name."""
-    nb = nbformat.read(ASSIGNMENTS[name].source, as_version=4)
+    nb = nbformat.read(ASSIGNMENTS[name].notebook, as_version=4)
     for task in ASSIGNMENTS[name].tasks:
         answer = answer_cells(nb).get(task.id)
         for function in task.names:
