@@ -23,6 +23,9 @@ from robotlab_tools.authoring import units
 
 ASSIGNMENTS = manifests.assignments()
 SOURCES = [assignment.notebook for assignment in ASSIGNMENTS]
+# Each answer cell's first known wrong answer (its assignment's manifest): name -> id -> code.
+WRONG = {a.name: {task.id: task.wrong[0].answer for task in a.tasks if task.wrong}
+         for a in ASSIGNMENTS}
 
 
 @pytest.fixture(autouse=True)

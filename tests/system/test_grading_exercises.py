@@ -21,7 +21,7 @@ import nbformat
 import numpy as np
 import pytest
 from graded_course import ROOT, answer_cells, graded_cells, released_course, submission
-from test_exercises import FAKE_CIRCLE, FAKE_SYNC
+from test_exercises import FAKE_CIRCLE, FAKE_SYNC, WRONG
 
 import robotlab as rl
 from robotlab.course import exercises as ex
@@ -116,10 +116,7 @@ def hard_coded(course: Path, student: str):
     return nb
 
 
-# Each answer cell's first known wrong answer (the manifests'); the partial submission: the
-# first answer of every assignment wrong.
-WRONG = {name: {task.id: task.wrong[0].answer for task in assignment.tasks if task.wrong}
-         for name, assignment in ASSIGNMENTS.items()}
+# The partial submission: the first answer of every assignment wrong (from test_exercises).
 FIRST_WRONG = {name: next(iter(wrong.items())) for name, wrong in WRONG.items()}
 
 
