@@ -351,8 +351,8 @@ def test_guessing_through_the_check_stops_after_three_answers(student, tmp_path)
     assert right >= 3 and said[3:] == [used + "answer.\n"] * 177
     assert sweep(task, [1.0])[0].startswith("Task 4: not right yet")  # checked before: free
     restarted = subprocess.run(
-        [sys.executable, "-c", "import sys; sys.path.insert(0, 'tests/content'); "
-         "from test_exercises import sweep; print(sweep('fk-singular', [float(sys.argv[1])])[0])",
+        [sys.executable, "-c", "import sys; from tests.content.test_exercises import sweep; "
+         "print(sweep('fk-singular', [float(sys.argv[1])])[0])",
          str(right)], cwd=ROOT, capture_output=True, text=True, timeout=120,
         env={**os.environ, "ROBOTLAB_STUDENT_ID": "anna"})
     assert restarted.stdout.startswith(used), restarted.stdout + restarted.stderr

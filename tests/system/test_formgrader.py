@@ -18,12 +18,12 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from graded_course import ROOT, answer_cells, released_course, submission, task_points
 
 from robotlab_tools.grading import autograde
 from robotlab_tools.grading.course_folder import nbgrader
 from robotlab_tools.grading.feedback import GRADER_NOTES
 from robotlab_tools.testing.browser import TOKEN, chromium, lab_server, require_chromium
+from tests.system.graded_course import ROOT, answer_cells, released_course, submission, task_points
 
 playwright_api = require_chromium()
 expect = playwright_api.expect

@@ -12,11 +12,11 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from graded_course import ROOT, answer_cells, released_course, submission, task_points
-from test_exercises import WRONG
 
 from robotlab_tools.grading import autograde
 from robotlab_tools.grading.feedback import GRADER_NOTES, is_grader_notes
+from tests.content.test_exercises import WRONG
+from tests.system.graded_course import ROOT, answer_cells, released_course, submission, task_points
 
 IK = "inverse-kinematics"
 

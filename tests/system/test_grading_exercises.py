@@ -20,14 +20,14 @@ from pathlib import Path
 import nbformat
 import numpy as np
 import pytest
-from graded_course import ROOT, answer_cells, graded_cells, released_course, submission
-from test_exercises import FAKE_CIRCLE, FAKE_SYNC, WRONG
 
 import robotlab as rl
 from robotlab.course import exercises as ex
 from robotlab_tools.editions.student import FORBIDDEN, INSTRUCTOR_PLUGINS, student_edition
 from robotlab_tools.grading import autograde, course_folder
 from robotlab_tools.grading.solutions import SOLUTIONS_ID, solutions
+from tests.content.test_exercises import FAKE_CIRCLE, FAKE_SYNC, WRONG
+from tests.system.graded_course import ROOT, answer_cells, graded_cells, released_course, submission
 
 # Every graded cell of every assignment: (grade id, points, how graded).
 TASKS = {

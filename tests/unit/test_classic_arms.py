@@ -5,9 +5,9 @@ import pytest
 import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
-from strategies import joint_values
 
 import robotlab as rl
+from tests.unit.strategies import joint_values
 
 CATALOGUE = [rl.report_arm(), rl.planar_2r(), rl.planar_3r(2, 1.5, 0.5), rl.scara(), rl.puma560()]
 

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from strategies import angles, joint_values
 
 import robotlab as rl
 from robotlab.algorithms import ellipses
 from robotlab.algorithms import trajectory as tr
 from robotlab.course.ellipse_figures import plot_ellipses
+from tests.unit.strategies import angles, joint_values
 
 
 @given(st.floats(0.1, 3), st.floats(0.1, 3), angles, angles)

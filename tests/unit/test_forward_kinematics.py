@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import sympy as sp
 from hypothesis import given
-from strategies import joint_values
 
 import robotlab as rl
+from tests.unit.strategies import joint_values
 
 
 def report_hand_fk(q, L1=8, L2=8, L4=5, L5=4):

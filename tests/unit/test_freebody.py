@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from strategies import joint_values
 
 import robotlab as rl
 from robotlab.algorithms.statics import LinkMasses
 from robotlab.drawing import freebody
+from tests.unit.strategies import joint_values
 
 ARM = rl.report_arm()
 MASSES = LinkMasses(masses=[5.0, 4.0, 3.0, 1.5, 1.0],

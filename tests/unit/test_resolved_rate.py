@@ -5,10 +5,10 @@ motion along a line against its stated error and against the closed form (ik_too
 import numpy as np
 import pytest
 from hypothesis import given
-from strategies import joint_values
 
 import robotlab as rl
 from robotlab.algorithms import resolved_rate as rr
+from tests.unit.strategies import joint_values
 
 ARM = rl.report_arm()
 # the chapter's line: ends (x, y, psi), and its start posture with the slide nearly retracted

@@ -6,11 +6,11 @@ import pytest
 import sympy as sp
 from hypothesis import given
 from hypothesis import strategies as st
-from strategies import joint_values
 
 import robotlab as rl
 from robotlab.algorithms import statics
 from robotlab.algorithms.statics import LinkMasses
+from tests.unit.strategies import joint_values
 
 ARMS = [rl.report_arm(), rl.scara(), rl.puma560(), rl.planar_3r(2, 1, 0.5)]
 vectors = st.tuples(*[st.floats(-10, 10, allow_nan=False)] * 3).map(np.array)

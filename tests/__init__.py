@@ -1,0 +1,1 @@
+"""The tests, in three tiers (unit, content, system): see conftest.py at the repository's root."""

@@ -1,0 +1,1 @@
+"""Content tier: the chapters and assignments (twins, questions, audit, exercises)."""

@@ -1,0 +1,1 @@
+"""System tier: a real browser, the grading sandbox, the hub, the editions, Octave."""

@@ -1,0 +1,1 @@
+"""Unit tier: the library and the tools, in-process."""
