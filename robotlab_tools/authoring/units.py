@@ -169,7 +169,11 @@ def figure_problems(chapter: Chapter, cells: list, root: Path) -> list[str]:
     if problems or not chapter.notebook.exists():
         return problems
     notebook = relative(chapter.notebook, root)
-    for number, cell in enumerate(notebook_cells(chapter.notebook)):
+    stored = notebook_cells(chapter.notebook)
+    if [c.metadata["figure"] for c in stored if "figure" in c.metadata] != marked:
+        return [f"{notebook} marks other figures than its twin: run `python3 course.py execute "
+                f"{twin}`"]
+    for number, cell in enumerate(stored):
         if cell.cell_type != "code":
             continue
         figure = cell.metadata.get("figure")

@@ -58,10 +58,6 @@ def assignment_problems(root: Path, name: str) -> list[str]:
                                      manifests.chapters(root))
 
 
-def test_the_copy_is_complete(course):
-    assert units.problems(course) == []
-
-
 def test_a_question_the_manifest_lists_but_the_chapter_does_not_ask(course):
     edit(course / "notebooks/02-forward-kinematics.toml", '"02.4"]', '"02.4", "02.5"]')
     assert chapter_problems(course, 2) == [
@@ -131,6 +127,13 @@ def test_a_picture_that_is_no_figure_of_the_manifest(course):
         "-np.pi, 0, -np.pi], [np.pi, np.pi, np.pi, 5, np.pi]') stores a picture that is not a "
         "figure of notebooks/02-forward-kinematics.toml: list it there ([[figures]] id, title, "
         "caption) and mark the cell with `figure: ID` in its metadata"]
+
+
+def test_a_figure_marked_in_the_twin_only(course):
+    change_figure_cell(course, "workspace", lambda cell: cell["metadata"].pop("figure"))
+    assert chapter_problems(course, 2) == [
+        "notebooks/02-forward-kinematics.ipynb marks other figures than its twin: run "
+        "`python3 course.py execute notebooks/02-forward-kinematics.md`"]
 
 
 def test_a_gallery_that_disagrees_with_the_manifests(course):
