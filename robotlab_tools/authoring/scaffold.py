@@ -341,11 +341,13 @@ six sentences.
     ])
 
 
-def assignment_manifest(number: str, title: str, variant: str) -> str:
-    return f"""# The assignment as a unit: its tasks (what the grader's tables, the README's and the
-# tests read), the numbers each student gets and the wrong answers the checks must answer with
-# a hint. `python3 course.py units` checks it against the source. A task more: copy a task's
-# cells in the source (new grade ids), then its [[tasks]] here.
+def assignment_manifest(name: str, number: str, title: str, variant: str) -> str:
+    return f"""# The assignment {name} as a unit (its fields: robotlab/course/manifests.py): its
+# tasks, each by its answer cell's grade_id, with the names it asks for and the known wrong
+# answers its check must meet with a hint (the hint's start), and the numbers each student
+# gets. The grader's tables, the README's and the tests read it; `python3 course.py units`
+# checks it against the source. A task more: copy a task's cells in the source (new grade
+# ids), then its [[tasks]] here.
 title = '{title}'
 chapter = '{number}'
 
@@ -445,7 +447,7 @@ def new_assignment(name: str, number: str, title: str | None = None) -> list[Pat
         refuse(f"a variant {variant!r} exists already")
     folder.mkdir(parents=True)
     (folder / manifests.ASSIGNMENT_MANIFEST).write_text(
-        assignment_manifest(chapter.number, title, variant), encoding="utf-8")
+        assignment_manifest(name, chapter.number, title, variant), encoding="utf-8")
     (folder / "answers.py").write_text(ANSWERS, encoding="utf-8")
     assignment = manifests.assignment_from(folder / manifests.ASSIGNMENT_MANIFEST)
     units.write_variants(ROOT)
