@@ -43,29 +43,6 @@ __all__ = [
 ]
 
 
-def planar_links(arm) -> tuple[float, float]:
-    """(L1, L2) if joints 1-3 of ``arm`` form a planar RRR chain (as in the report), else
-    ValueError.
-
-    >>> from robotlab import report_arm
-    >>> planar_links(report_arm())
-    (8.0, 8.0)
-    """
-    rows = arm.dh.joints[:3]
-    planar = (arm.dh.convention == "modified" and len(rows) == 3
-              and all(j.kind == "revolute" and j.alpha == 0 and j.d == 0 and j.theta == 0
-                      for j in rows) and rows[0].a == 0 and arm.base == sp.eye(4))
-    if not planar or arm.parameters:
-        raise ValueError(f"{arm.name}: ik_frame3 needs joints 1-3 to be a planar RRR chain "
-                         "(modified DH, alpha = d = 0, a0 = 0) with numeric lengths")
-    L1, L2 = float(rows[1].a), float(rows[2].a)  # noqa: N806
-    if not (L1 > 0 and L2 > 0):
-        raise ValueError(f"{arm.name}: the closed form needs links of positive length, got "
-                         f"L1 = {L1:g}, L2 = {L2:g} (a zero link leaves theta2 free or "
-                         "undefined); solve_ik solves such an arm numerically")
-    return L1, L2
-
-
 # --- chapter 04: frame 3 at (x, y), its x axis at angle phi ------------------------------------
 
 
@@ -76,8 +53,9 @@ def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
     The base, the elbow and the end form a triangle with sides L1, L2 and r; its angle at the
     elbow is pi - theta2, and the law of cosines r^2 = L1^2 + L2^2 + 2 L1 L2 cos(theta2) gives
     the cosine k of theta2 and both roots of its sine, the sign of theta2 being ``branch``
-    (+1 elbow down, -1 elbow up). theta1 is the direction of (x, y) minus the angle beta at
-    the base, the direction of the end seen along link 1: L1 + L2 c2 along it, L2 s2 across.
+    (+1 elbow down, -1 elbow up). theta1 = gamma - beta: the direction gamma of (x, y) minus
+    the triangle's angle beta at the base, the direction of the end seen from link 1 (L1 + L2 c2
+    along it, L2 s2 across).
     At the origin (reachable only when L1 = L2) every theta1 works and 0 is given. Real only
     inside the annulus |L1 - L2| <= r <= L1 + L2: the callers check r.
 
@@ -90,8 +68,9 @@ def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
     k = (r**2 - L1**2 - L2**2) / (2 * L1 * L2)  # cos(theta2), by the law of cosines
     c2, s2 = k, branch * sp.sqrt(1 - k**2)      # both roots of the sine: the branch
     theta2 = sp.atan2(s2, c2)
-    beta = Angle(L2 * s2, L1 + L2 * c2)         # (Angle: atan2, and 0 at (0, 0))
-    theta1 = Wrap(Angle(y, x) - beta)           # (Wrap: the angle in (-pi, pi])
+    gamma = Angle(y, x)                         # the target's direction (Angle: atan2, 0 at 0)
+    beta = Angle(L2 * s2, L1 + L2 * c2)         # the triangle's angle at the base
+    theta1 = Wrap(gamma - beta)                 # (Wrap: the angle in (-pi, pi])
     return theta1, theta2, r
 
 
@@ -150,34 +129,17 @@ def elbow_name(branch: int) -> str:
 
 
 # --- chapter 05: the whole arm, its redundancy resolved by a policy -----------------------------
-
-
-def planar_pose(x, y, psi) -> sp.Matrix:
-    """The pose at (x, y) with its x axis at angle psi, in sympy (the twin of
-    :func:`robotlab.core.poses.planar_target`)."""
-    c, s = sp.cos(psi), sp.sin(psi)
-    return sp.Matrix([[c, -s, 0, x], [s, c, 0, y], [0, 0, 1, 0], [0, 0, 0, 1]])
-
-
-def rigid_inverse(T: sp.Matrix) -> sp.Matrix:  # noqa: N803
-    """[R p; 0 1]^-1 = [R^T, -R^T p; 0 1]."""
-    R = T[:3, :3].T  # noqa: N806
-    return sp.Matrix.vstack(sp.Matrix.hstack(R, -R * T[:3, 3]), sp.Matrix([[0, 0, 0, 1]]))
-
-
-def chain(matrices) -> sp.Matrix:
-    """The product of link matrices, simplified at each step as chapter 04 simplifies 0T3."""
-    return reduce(lambda a, b: (a * b).applyfunc(simplify_kinematic), matrices, sp.eye(4))
-
-
-def rotation(angle) -> sp.Matrix:
-    """The 2 x 2 rotation by ``angle``."""
-    return sp.Matrix([[sp.cos(angle), -sp.sin(angle)], [sp.sin(angle), sp.cos(angle)]])
-
-
-def wrist(arm) -> sp.Matrix:
-    """T_3,tool: the link matrices after frame 3 and the tool's, in the joints after frame 3."""
-    return chain([*arm.dh.link_transforms()[3:], arm.tool])
+#
+# For given joints after frame 3 (for the report's arm d4 and theta5) the tool is fixed relative
+# to frame 3, so frame 3 must be at T_03 = T_target (T_3,tool)^-1, and frame 3's closed form does
+# the rest (ik_tool). ik_tool_auto chooses them: the last joint swings frame 3 on a circle around
+# frame n (frame 5 for the report's arm), and the policy puts frame 3 at sqrt(L1^2 + L2^2) from
+# the base whenever the circle passes there (theta2 = +-90 deg, the best-conditioned elbow of the
+# 2R chain), otherwise at the circle's point nearest to that distance. The joints between frame 3
+# and the last one are fixed: d4 at mid-stroke. Where that circle misses frame 3's reach, the
+# slide is searched over its stroke: the circle's radius depends on d4 alone, and the d4 chosen
+# is the one nearest mid-stroke whose circle passes sqrt(L1^2 + L2^2) (radii_reaching), else the
+# one whose circle comes nearest to it. tool_solutions gives every solution of one pose.
 
 
 def frame3_from_tool(arm, x, y, psi) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
@@ -205,34 +167,34 @@ def frame3_seen_from_n(arm) -> tuple[sp.Expr, sp.Expr]:
 
 
 def cos_turn(r, D, rho):  # noqa: N803
-    """The cosine of the turn, at frame n, from frame n's direction away from the base to
-    frame 3's direction from frame n that puts frame 3 at r from the base: the law of
-    cosines r^2 = D^2 + rho^2 + 2 D rho cos(turn) in the triangle base, frame n (D from the
-    base), frame 3 (rho from frame n)."""
+    """The cosine of the turn at frame n, from the direction base -> frame n to the direction
+    frame n -> frame 3, that puts frame 3 at r from the base: the law of cosines
+    r^2 = D^2 + rho^2 + 2 D rho cos(turn) in the triangle base, frame n (D from the base),
+    frame 3 (rho from frame n)."""
     return (r**2 - D**2 - rho**2) / (2 * D * rho)
 
 
 def policy(L1, L2, xn, yn, cn, sn, ax, ay) -> tuple[sp.Expr, sp.Expr, sp.Expr]:  # noqa: N803
     """theta_n and frame 3's (x3, y3) for frame n at (xn, yn) with its x axis along (cn, sn):
-    the last joint chosen to put frame 3 at sqrt(L1^2 + L2^2) from the base, where the 2R
-    chain is best conditioned (theta2 = +-90 deg), or where its circle comes nearest to that.
+    the last joint chosen to put frame 3 at sqrt(L1^2 + L2^2) from the base, or where its
+    circle comes nearest to that.
 
-    Frame 3 lies in the direction e from frame n, e being frame n's direction turned by
-    acos(k); at theta_n = 0 it lies at a0 = R_0n (ax, ay) from frame n, and theta_n turns
-    that by -theta_n: so theta_n = angle(a0) - angle(e)."""
+    Frame 3 lies in the direction e from frame n: the direction from the base to frame n,
+    turned by the angle whose cosine is k. At theta_n = 0 it would lie at a0 (:func:`offset`)
+    from frame n, and the last joint turns that by -theta_n: theta_n = angle(a0) - angle(e)."""
     D = sp.sqrt(xn**2 + yn**2)                    # frame n's distance from the base  # noqa: N806
     rho = sp.sqrt(ax**2 + ay**2)                  # the circle's radius
     k = clip(cos_turn(sp.sqrt(L1**2 + L2**2), D, rho), -1, 1)  # clipped: the nearest point
-    e = rotation(sp.acos(k)) * sp.Matrix([xn, yn]) / D
-    a0 = sp.Matrix([[cn, -sn], [sn, cn]]) * sp.Matrix([ax, ay])
+    e = turned(sp.Matrix([xn, yn]), k, sp.sqrt(1 - k**2)) / D
+    a0 = offset(cn, sn, ax, ay)
     theta_n = Wrap(Angle(a0[1], a0[0]) - Angle(e[1], e[0]))
     return theta_n, xn + rho * e[0], yn + rho * e[1]
 
 
 def circle_offset(xn, yn, cn, sn, ax, ay) -> sp.Expr:
     """The theta_n putting frame 3 on the ray from the base through frame n (farthest from
-    the base); theta_n = offset - s turns frame 3 by s off that ray (:func:`policy`)."""
-    a0 = sp.Matrix([[cn, -sn], [sn, cn]]) * sp.Matrix([ax, ay])
+    the base); theta_n = offset - s turns frame 3 by s off that ray (as in :func:`policy`)."""
+    a0 = offset(cn, sn, ax, ay)
     return Wrap(Angle(a0[1], a0[0]) - Angle(yn, xn))
 
 
@@ -240,14 +202,71 @@ def radii_reaching(D, r_low, r_high):  # noqa: N803
     """The radii rho (low, high) of the circles around a point D from the base that meet the
     distances r_low <= r <= r_high from the base: such a circle spans |D - rho| <= r <= D + rho.
 
-    The search of the slide's stroke rests on it (:func:`ik_tool_auto`): rho^2 is a quadratic
-    in the slide's value (:func:`frame3_seen_from_n`), so the slide values whose circle passes
-    sqrt(L1^2 + L2^2), and those whose circle reaches frame 3's annulus at all
-    (:func:`tool_solutions`), are intervals bounded by its roots."""
+    The search of the slide's stroke rests on it: rho^2 is a quadratic in the slide's value
+    (:func:`frame3_seen_from_n`), so the slide values whose circle passes sqrt(L1^2 + L2^2),
+    and those whose circle reaches frame 3's annulus at all (:func:`tool_solutions`), are
+    intervals bounded by its roots."""
     return Largest(r_low - D, D - r_high, 0), D + r_high
 
 
+def offset(cn, sn, ax, ay) -> sp.Matrix:
+    """Frame 3 from frame n at theta_n = 0, in the base's axes: (ax, ay) turned by frame n's
+    angle."""
+    return turned(sp.Matrix([ax, ay]), cn, sn)
+
+
+def turned(vector: sp.Matrix, cos, sin) -> sp.Matrix:
+    """A planar vector turned by the angle with this cosine and sine."""
+    return sp.Matrix([[cos, -sin], [sin, cos]]) * vector
+
+
+def planar_pose(x, y, psi) -> sp.Matrix:
+    """The pose at (x, y) with its x axis at angle psi, in sympy (the twin of
+    :func:`robotlab.core.poses.planar_target`)."""
+    c, s = sp.cos(psi), sp.sin(psi)
+    return sp.Matrix([[c, -s, 0, x], [s, c, 0, y], [0, 0, 1, 0], [0, 0, 0, 1]])
+
+
+def rigid_inverse(T: sp.Matrix) -> sp.Matrix:  # noqa: N803
+    """[R p; 0 1]^-1 = [R^T, -R^T p; 0 1]."""
+    R = T[:3, :3].T  # noqa: N806
+    return sp.Matrix.vstack(sp.Matrix.hstack(R, -R * T[:3, 3]), sp.Matrix([[0, 0, 0, 1]]))
+
+
+def chain(matrices) -> sp.Matrix:
+    """The product of link matrices, simplified at each step as chapter 04 simplifies 0T3."""
+    return reduce(lambda a, b: (a * b).applyfunc(simplify_kinematic), matrices, sp.eye(4))
+
+
+def wrist(arm) -> sp.Matrix:
+    """T_3,tool: the link matrices after frame 3 and the tool's, in the joints after frame 3."""
+    return chain([*arm.dh.link_transforms()[3:], arm.tool])
+
+
 # --- solving: the formulas above, compiled (robotlab.algorithms.ik_compiled) --------------------
+
+
+def planar_links(arm) -> tuple[float, float]:
+    """(L1, L2) if joints 1-3 of ``arm`` form a planar RRR chain (as in the report), else
+    ValueError.
+
+    >>> from robotlab import report_arm
+    >>> planar_links(report_arm())
+    (8.0, 8.0)
+    """
+    rows = arm.dh.joints[:3]
+    planar = (arm.dh.convention == "modified" and len(rows) == 3
+              and all(j.kind == "revolute" and j.alpha == 0 and j.d == 0 and j.theta == 0
+                      for j in rows) and rows[0].a == 0 and arm.base == sp.eye(4))
+    if not planar or arm.parameters:
+        raise ValueError(f"{arm.name}: ik_frame3 needs joints 1-3 to be a planar RRR chain "
+                         "(modified DH, alpha = d = 0, a0 = 0) with numeric lengths")
+    L1, L2 = float(rows[1].a), float(rows[2].a)  # noqa: N806
+    if not (L1 > 0 and L2 > 0):
+        raise ValueError(f"{arm.name}: the closed form needs links of positive length, got "
+                         f"L1 = {L1:g}, L2 = {L2:g} (a zero link leaves theta2 free or "
+                         "undefined); solve_ik solves such an arm numerically")
+    return L1, L2
 
 
 DERIVATION = compiled.Derivation(

@@ -78,8 +78,9 @@ class Program:
     [(_r0, Hypot(x, y))]
     """
 
-    def __init__(self):
+    def __init__(self, constants=()):
         self.steps: list[tuple[sp.Symbol, sp.Expr]] = []
+        self.constants = set(constants)  # symbols that stand for numbers (the lengths)
         self._distances: dict[tuple, sp.Symbol] = {}
         self._clips: dict[sp.Expr, sp.Symbol] = {}
 
@@ -102,7 +103,9 @@ class Program:
         expression = expression.replace(_is_radical, _factored_radical)
         expression = self._guarded_directions(expression)
         expression = expression.replace(_divides_by_a_distance, _guarded_quotient)
-        return _angles(expression)
+        expression = _angles(expression)
+        expression = expression.replace(lambda e: e.is_Add, self._factored_constants)
+        return self._squares_as_sums(expression)
 
     def stable_all(self, expressions) -> list[sp.Expr]:
         """:meth:`stable` for expressions that go together: a distance any of them takes the
@@ -132,6 +135,21 @@ class Program:
             expression = expression.replace(lambda e: e.is_Add, lambda e, a=a, b=b, r=r:
                                             _sum_of_squares(e, a, b, r))
         return expression
+
+    # r^2 where it is left, as a^2 + b^2 again: one rounding, not hypot's and the square's
+    def _squares_as_sums(self, expression):
+        squares = {r: a**2 + b**2 for (a, b), r in self._distances.items()}
+        return expression.replace(
+            lambda e: e.is_Pow and e.base in squares and e.exp.is_even and e.exp > 0,
+            lambda e: squares[e.base]**(e.exp // 2))
+
+    # the constants' part of a sum factored: L1^2 - L2^2 as (L1 - L2)(L1 + L2), exactly 0 for
+    # equal links (r^2 + L1^2 - L2^2 added in that order loses r^2 below 1e-16 L1^2)
+    def _factored_constants(self, add):
+        constant = [t for t in add.args if t.free_symbols and t.free_symbols <= self.constants]
+        if len(constant) < 2:
+            return add
+        return sp.Add(*(set(add.args) - set(constant))) + sp.factor(sp.Add(*constant))
 
     # a clipped value (or any largest or smallest), a step of its own: the rules below see
     # a symbol, and it is evaluated once
@@ -326,7 +344,7 @@ def shared_formula(derivation: Derivation, name: str) -> tuple[list, list]:
     takes most of a kernel's compile time): the steps it needs and its values, in the
     symbols of :data:`AT` and the lengths as symbols. ``name`` is "frame3" (theta1, theta2,
     theta3, r for frame 3 at x3, y3, phi3) or "policy" (theta_n, x3, y3)."""
-    at, program = AT, Program()
+    at, program = AT, Program(LENGTHS)
     if name == "frame3":
         values = derivation.frame3_angles(at["x3"], at["y3"], at["phi3"], at["branch"], *LENGTHS)
     else:
