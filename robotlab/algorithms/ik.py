@@ -55,9 +55,8 @@ def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
     the cosine k of theta2 and both roots of its sine, the sign of theta2 being ``branch``
     (+1 elbow down, -1 elbow up). theta1 = gamma - beta: the direction gamma of (x, y) minus
     the triangle's angle beta at the base, the direction of the end seen from link 1 (L1 + L2 c2
-    along it, L2 s2 across).
-    At the origin (reachable only when L1 = L2) every theta1 works and 0 is given. Real only
-    inside the annulus |L1 - L2| <= r <= L1 + L2: the callers check r.
+    along it, L2 s2 across). At the origin (reachable only when L1 = L2) every theta1 works
+    and 0 is given. Real only inside the annulus |L1 - L2| <= r <= L1 + L2: the callers check r.
 
     >>> x, y = sp.symbols("x y", real=True)
     >>> theta1, theta2, r = planar_2r_expressions(x, y, 1, 8, 8)
@@ -66,7 +65,7 @@ def planar_2r_expressions(x, y, branch, L1, L2):  # noqa: N803
     """
     r = sp.sqrt(x**2 + y**2)                     # the distance of the target from the base
     k = (r**2 - L1**2 - L2**2) / (2 * L1 * L2)  # cos(theta2), by the law of cosines
-    c2, s2 = k, branch * sp.sqrt(1 - k**2)      # both roots of the sine: the branch
+    c2, s2 = k, branch * sp.sqrt(1 - k**2)      # the sine's two roots: the branch picks one
     theta2 = sp.atan2(s2, c2)
     gamma = Angle(y, x)                         # the target's direction (Angle: atan2, 0 at 0)
     beta = Angle(L2 * s2, L1 + L2 * c2)         # the triangle's angle at the base

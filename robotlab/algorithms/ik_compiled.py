@@ -4,23 +4,27 @@
 module turns those sympy expressions into :class:`~robotlab.core.codegen.Kernel` programs
 (Python's ``math`` for one target, numpy for a batch) and adds what a derivation leaves out:
 
-- **rewrites** (:class:`Program`), each an identity, so that the same formula keeps its digits
-  and costs less: sqrt(x^2 + y^2) as a hypot; a radicand as the product of its factors, e.g.
-  1 - k^2 as ((L1 + L2)^2 - r^2) (r^2 - (L1 - L2)^2) / (4 L1^2 L2^2), so that near the folded or
-  stretched arm no digit cancels, clamped at 0 against rounding; the common positive factor of
-  an atan2's two arguments dropped; a sum of angles as one atan2 of the product of their
-  vectors; an atan2 of sin u, cos u as u;
-- **guards**: an angle in (-pi, pi] (atan2 gives -pi for -0.0); a quotient clipped to [-1, 1]
-  divided by max(divisor, 1e-300) (frame n at the base, 0/0); a direction from a point within
-  1e-150 m of the base taken as x0; a target angle more than two turns out taken back to its
-  principal value first (:func:`principal`); frame 3 at the annulus' edges within rounding
-  counted as in reach;
+- **rewrites** (:meth:`Program.stable` lists them in the order they apply), each an identity,
+  so that the same formula keeps its digits and costs less: sqrt(x^2 + y^2) as a hypot, its
+  own step; each clip a step of its own; a radicand as the product of its factors (sympy's
+  ``factor``), so that 1 - k^2 is ((L1 + L2)^2 - r^2) (r^2 - (L1 - L2)^2) / (4 L1^2 L2^2) and
+  near the folded or stretched arm no digit cancels; in a sum, the lengths' part factored
+  (L1^2 - L2^2 as (L1 - L2)(L1 + L2), exactly 0 for equal links); for an atan2, the common
+  positive factor of its two arguments dropped, a wrapped sum of angles as one atan2 of the
+  product of their vectors, atan2(sin u, cos u) as u;
+- **guards**: a radicand clamped at 0 against rounding; every angle in (-pi, pi] (atan2 gives
+  -pi for -0.0); a quotient by a distance that may be 0 divided by max(d, 1e-300), so that a
+  clip around it decides (frame n at the base, 0/0); a direction from a point within 1e-150 m
+  of the base taken as x0; a target angle more than two turns out taken back to its principal
+  value first (:func:`principal`); frame 3 at the annulus' edges within rounding counted as in
+  reach;
 - **numerics**: the search of the slide's stroke and the solution set's intervals (roots of
   quadratics in d), one target or a batch in one pass, the joint limits checked, and the
   messages that say why a pose is out of reach.
 
 Nothing here is a formula of the chapters: a change to the closed forms is made in
-:mod:`robotlab.algorithms.ik`.
+:mod:`robotlab.algorithms.ik`; ``tests/unit/test_ik_compiled.py`` checks that the kernels
+compute those formulas (in exact arithmetic, to the last digit).
 """
 
 from __future__ import annotations
@@ -67,7 +71,8 @@ def principal(angle):
 
 class Program:
     """A kernel's steps (symbol = expression, in order) built from readable formulas:
-    :meth:`define` rewrites each (:meth:`stable`) before it becomes a step.
+    :meth:`define` rewrites each (:meth:`stable`) before it becomes a step, and the rewrites
+    add the steps they need (a distance, a clipped value).
 
     >>> x, y = sp.symbols("x y")
     >>> r = sp.sqrt(x**2 + y**2)
@@ -96,16 +101,15 @@ class Program:
         return [v.xreplace(numbers) for v in values]
 
     def stable(self, expression: sp.Expr) -> sp.Expr:
-        """``expression`` rewritten for the kernels: the same function, evaluated anywhere
-        (the rules are the module's list, in the order they apply)."""
-        expression = self._with_distances(sp.sympify(expression))
-        expression = self._clips_as_steps(expression)
-        expression = expression.replace(_is_radical, _factored_radical)
-        expression = self._guarded_directions(expression)
-        expression = expression.replace(_divides_by_a_distance, _guarded_quotient)
-        expression = _angles(expression)
+        """``expression`` rewritten for the kernels: the same function, evaluated anywhere."""
+        expression = self._with_distances(sp.sympify(expression))  # sqrt(a^2 + b^2): a hypot
+        expression = self._clips_as_steps(expression)  # each clip a step
+        expression = expression.replace(_is_radical, _factored_radical)  # radicands: factors
+        expression = self._guarded_directions(expression)  # (a, b) / r: x0 at the base
+        expression = expression.replace(_divides_by_a_distance, _guarded_quotient)  # / max(d, .)
+        expression = _angles(expression)  # the atan2s
         expression = expression.replace(lambda e: e.is_Add, self._factored_constants)
-        return self._squares_as_sums(expression)
+        return self._squares_as_sums(expression)  # r^2, where it is left, as a^2 + b^2
 
     def stable_all(self, expressions) -> list[sp.Expr]:
         """:meth:`stable` for expressions that go together: a distance any of them takes the
