@@ -78,16 +78,16 @@ class Program:
     >>> r = sp.sqrt(x**2 + y**2)
     >>> program = Program()
     >>> program.stable_all([r, sp.sqrt(1 - r**2 / 4)])  # sqrt(1 - r^2/4) = sqrt((2 - r)(2 + r))/2
-    [_r0, sqrt(Largest(-(_r0 - 2)*(_r0 + 2), 0))/2]
+    [_r0, sqrt(Largest(_s0, 0))/2]
     >>> program.steps
-    [(_r0, Hypot(x, y))]
+    [(_r0, Hypot(x, y)), (_s0, -(_r0 - 2)*(_r0 + 2))]
     """
 
     def __init__(self, constants=()):
         self.steps: list[tuple[sp.Symbol, sp.Expr]] = []
         self.constants = set(constants)  # symbols that stand for numbers (the lengths)
         self._distances: dict[tuple, sp.Symbol] = {}
-        self._clips: dict[sp.Expr, sp.Symbol] = {}
+        self._named: dict[sp.Expr, sp.Symbol] = {}  # steps made by the rewrites
 
     def define(self, symbol: sp.Symbol, expression: sp.Expr) -> sp.Symbol:
         self.steps.append((symbol, self.stable(expression)))
@@ -109,7 +109,8 @@ class Program:
         expression = expression.replace(_divides_by_a_distance, _guarded_quotient)  # / max(d, .)
         expression = _angles(expression)  # the atan2s
         expression = expression.replace(lambda e: e.is_Add, self._factored_constants)
-        return self._squares_as_sums(expression)  # r^2, where it is left, as a^2 + b^2
+        expression = self._squares_as_sums(expression)  # r^2, where it is left, as a^2 + b^2
+        return self._guards_of_steps(expression)
 
     def stable_all(self, expressions) -> list[sp.Expr]:
         """:meth:`stable` for expressions that go together: a distance any of them takes the
@@ -151,8 +152,8 @@ class Program:
     # equal links (r^2 + L1^2 - L2^2 added in that order loses r^2 below 1e-16 L1^2)
     def _factored_constants(self, add):
         constant = [t for t in add.args if t.free_symbols and t.free_symbols <= self.constants]
-        if len(constant) < 2:
-            return add
+        if len(constant) < 2 or sp.Poly(sp.Add(*constant)).total_degree() < 2:
+            return add  # (a linear part has nothing to factor)
         return sp.Add(*(set(add.args) - set(constant))) + sp.factor(sp.Add(*constant))
 
     # a clipped value (or any largest or smallest), a step of its own: the rules below see
@@ -160,13 +161,30 @@ class Program:
     def _clips_as_steps(self, expression):
         if isinstance(expression, Largest | Smallest) and not all(
                 a.is_Atom for a in expression.args):
-            if expression not in self._clips:
-                self._clips[expression] = value = sp.Dummy(f"clip{len(self._clips)}")
-                self.steps.append((value, expression.func(*map(self.stable, expression.args))))
-            return self._clips[expression]
+            if expression not in self._named:
+                self._named[expression] = sp.Dummy(f"clip{len(self._named)}")
+                self.steps.append((self._named[expression],
+                                   expression.func(*map(self.stable, expression.args))))
+            return self._named[expression]
         if expression.is_Atom:
             return expression
         return expression.func(*map(self._clips_as_steps, expression.args))
+
+    # the arguments of a guard (largest, smallest, an angle), steps of their own: the same
+    # numbers, and sympy's checks of the guard (is an argument 0?) stay cheap on a symbol
+    def _guards_of_steps(self, expression):
+        if expression.is_Atom:
+            return expression
+        args = [self._guards_of_steps(a) for a in expression.args]
+        if isinstance(expression, Largest | Smallest | Angle):
+            args = [a if a.is_Atom else self._step(a) for a in args]
+        return expression.func(*args)
+
+    def _step(self, expression) -> sp.Symbol:
+        if expression not in self._named:
+            self._named[expression] = sp.Dummy(f"s{len(self._named)}")
+            self.steps.append((self._named[expression], expression))
+        return self._named[expression]
 
     # (a, b) / r, the direction of a point r = |(a, b)| from the base: x0 where r <= AT_BASE
     def _guarded_directions(self, expression):
@@ -211,6 +229,7 @@ def _is_radical(e) -> bool:
     return e.is_Pow and e.exp == sp.S.Half and not e.base.is_nonnegative
 
 
+@cache
 def _factored_radical(root):
     """sqrt(E) as sqrt(max(N, 0)) / sqrt(M) with N / M = E factored: the product of E's factors
     loses no digits where one of them is near 0 (E = 1 - k^2 near k = +-1), and rounding that
