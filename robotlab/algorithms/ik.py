@@ -178,14 +178,17 @@ def policy(L1, L2, xn, yn, cn, sn, ax, ay) -> tuple[sp.Expr, sp.Expr, sp.Expr]: 
     the last joint chosen to put frame 3 at sqrt(L1^2 + L2^2) from the base, or where its
     circle comes nearest to that.
 
-    Frame 3 lies in the direction e from frame n: the direction from the base to frame n,
-    turned by the angle whose cosine is k. At theta_n = 0 it would lie at a0 (:func:`offset`)
-    from frame n, and the last joint turns that by -theta_n: theta_n = angle(a0) - angle(e)."""
+    By the law of cosines (:func:`cos_turn`) frame 3 is sqrt(L1^2 + L2^2) from the base when
+    it lies in the direction e from frame n: the direction from the base to frame n, turned by
+    the angle whose cosine is k; where the circle does not pass that distance, k clipped to
+    [-1, 1] gives its nearest point. At theta_n = 0 frame 3 would lie at a0
+    (:func:`offset_at_zero`) from frame n, and the last joint turns that by -theta_n:
+    theta_n = angle(a0) - angle(e)."""
     D = sp.sqrt(xn**2 + yn**2)                    # frame n's distance from the base  # noqa: N806
     rho = sp.sqrt(ax**2 + ay**2)                  # the circle's radius
     k = clip(cos_turn(sp.sqrt(L1**2 + L2**2), D, rho), -1, 1)  # clipped: the nearest point
     e = turned(sp.Matrix([xn, yn]), k, sp.sqrt(1 - k**2)) / D
-    a0 = offset(cn, sn, ax, ay)
+    a0 = offset_at_zero(cn, sn, ax, ay)
     theta_n = Wrap(Angle(a0[1], a0[0]) - Angle(e[1], e[0]))
     return theta_n, xn + rho * e[0], yn + rho * e[1]
 
@@ -193,7 +196,7 @@ def policy(L1, L2, xn, yn, cn, sn, ax, ay) -> tuple[sp.Expr, sp.Expr, sp.Expr]: 
 def circle_offset(xn, yn, cn, sn, ax, ay) -> sp.Expr:
     """The theta_n putting frame 3 on the ray from the base through frame n (farthest from
     the base); theta_n = offset - s turns frame 3 by s off that ray (as in :func:`policy`)."""
-    a0 = offset(cn, sn, ax, ay)
+    a0 = offset_at_zero(cn, sn, ax, ay)
     return Wrap(Angle(a0[1], a0[0]) - Angle(yn, xn))
 
 
@@ -208,7 +211,7 @@ def radii_reaching(D, r_low, r_high):  # noqa: N803
     return Largest(r_low - D, D - r_high, 0), D + r_high
 
 
-def offset(cn, sn, ax, ay) -> sp.Matrix:
+def offset_at_zero(cn, sn, ax, ay) -> sp.Matrix:
     """Frame 3 from frame n at theta_n = 0, in the base's axes: (ax, ay) turned by frame n's
     angle."""
     return turned(sp.Matrix([ax, ay]), cn, sn)
